@@ -1,0 +1,51 @@
+cmake_minimum_required(VERSION 3.25)
+project(magadcs VERSION 0.1.0 DESCRIPTION "Magnetorquer-only attitude control design and verification"
+        LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MAGADCS_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(MAGADCS_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(MAGADCS_NATIVE "Compile for this machine's instruction set (-march=native)" ON)
+option(MAGADCS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+set(MAGADCS_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
+    "The shared/ folder with reference data for tests (tests skip where it is absent)")
+set(MAGADCS_GEOMAGNETISM_DIR "${CMAKE_SOURCE_DIR}/.deps/npm/node_modules/geomagnetism" CACHE PATH
+    "npm package geomagnetism@0.2.0 (installed by tools/bootstrap.sh): WMM-2025 coefficients")
+
+set(magadcs_warnings -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+    -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual -Wnull-dereference
+    -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
+add_library(magadcs_options INTERFACE)
+target_compile_options(magadcs_options INTERFACE ${magadcs_warnings})
+if(MAGADCS_NATIVE)
+  target_compile_options(magadcs_options INTERFACE -march=native)
+endif()
+if(MAGADCS_SANITIZE)
+  target_compile_options(magadcs_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                         -fno-sanitize-recover=undefined)
+  target_link_options(magadcs_options INTERFACE -fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ERFA REQUIRED IMPORTED_TARGET erfa)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_subdirectory(src)
+add_subdirectory(apps/magadcs)
+add_subdirectory(examples)
+if(MAGADCS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MAGADCS_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,13 @@
+// Subcommands of the magadcs command-line tool. Each registers itself on the CLI11 app and
+// returns the process exit status when run.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace magadcs::cli {
+
+// Registers `field`; the returned function runs it after parsing.
+std::function<int()> add_field_command(CLI::App& app);
+
+}  // namespace magadcs::cli

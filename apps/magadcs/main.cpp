@@ -1,0 +1,33 @@
+// magadcs: the command line. The only place that catches magadcs::Error.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+#include <iostream>
+
+#include "commands.hpp"
+#include "magadcs/error.hpp"
+#include "magadcs/version.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "magadcs: design and verify magnetorquer-only three-axis attitude control of small "
+      "satellites.\nUnits: SI in the library; nT, km and degrees at this command line, as labelled."};
+  app.set_version_flag("--version", std::string("magadcs ") + magadcs::kVersion);
+  app.require_subcommand(1);
+  auto run_field = magadcs::cli::add_field_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    if (app.got_subcommand("field")) return run_field();
+  } catch (const magadcs::Error& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "error: internal: " << e.what() << "\n";
+    return 3;
+  }
+  return 0;
+}

@@ -1,0 +1,22 @@
+include(${PROJECT_SOURCE_DIR}/cmake/embed_builtin.cmake)
+set(builtin_cpp ${CMAKE_CURRENT_BINARY_DIR}/builtin_data.cpp)
+set(thesis_table ${PROJECT_SOURCE_DIR}/data/thesis_table_b1.txt)
+set(wmm_json ${MAGADCS_GEOMAGNETISM_DIR}/data/wmm-2025.json)
+magadcs_embed_builtin(${builtin_cpp} ${thesis_table} ${wmm_json})
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${thesis_table} ${wmm_json})
+
+configure_file(${PROJECT_SOURCE_DIR}/include/magadcs/version.hpp.in
+               ${PROJECT_BINARY_DIR}/include/magadcs/version.hpp @ONLY)
+
+add_library(magadcs
+  time/epoch.cpp
+  field/model.cpp
+  field/geodesy.cpp
+  field/loaders.cpp
+  field/dipole.cpp
+  ${builtin_cpp})
+target_include_directories(magadcs
+  PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/field)
+target_link_libraries(magadcs PUBLIC Eigen3::Eigen magadcs_options PRIVATE PkgConfig::ERFA)
+target_compile_options(magadcs PRIVATE -fopenmp-simd)

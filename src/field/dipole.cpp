@@ -1,0 +1,70 @@
+#include "magadcs/field/dipole.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "magadcs/error.hpp"
+#include "magadcs/field/geodesy.hpp"
+
+namespace magadcs::field {
+namespace {
+
+DipoleParameters from_vector(const Eigen::Vector3d& g_nT) {
+  const double H0 = g_nT.norm();  // eq. 2.40
+  if (!(H0 > 0.0) || !std::isfinite(H0)) throw Error("dipole coefficients g10, g11, h11 are all zero or not finite");
+  DipoleParameters p{};
+  p.H0_T = H0 * 1e-9;
+  p.m_hat_ecef = g_nT / H0;
+  p.coelevation_rad = std::acos(std::clamp(p.m_hat_ecef.z(), -1.0, 1.0));  // eq. 2.41
+  p.east_longitude_rad = std::atan2(p.m_hat_ecef.y(), p.m_hat_ecef.x());  // eq. 2.42
+  const Eigen::Vector3d north = p.m_hat_ecef.z() < 0.0 ? Eigen::Vector3d(-p.m_hat_ecef) : p.m_hat_ecef;
+  p.north_pole_lat_rad = std::asin(std::clamp(north.z(), -1.0, 1.0));
+  double lon = std::atan2(north.y(), north.x());
+  if (lon < 0.0) lon += 2.0 * M_PI;
+  p.north_pole_lon_rad = lon;
+  return p;
+}
+
+}  // namespace
+
+DipoleParameters dipole_parameters(const CoefficientSet& c) {
+  if (c.degree < 1) throw Error("dipole parameters need degree-1 coefficients");
+  return from_vector({c.g_nm(1, 1), c.h_nm(1, 1), c.g_nm(1, 0)});
+}
+
+DipoleField DipoleField::tilted(const CoefficientSet& c, double a) {
+  return {dipole_parameters(c), a};
+}
+
+DipoleField DipoleField::axial(const CoefficientSet& c, double a) {
+  if (c.degree < 1) throw Error("an axial dipole needs g10");
+  return {from_vector({0.0, 0.0, c.g_nm(1, 0)}), a};
+}
+
+DipoleField DipoleField::tilted(const FieldModel& model, double year, const EvalOptions& opt) {
+  return tilted(model.coefficients_at(year, opt), model.reference_radius_m());
+}
+
+DipoleField DipoleField::axial(const FieldModel& model, double year, const EvalOptions& opt) {
+  return axial(model.coefficients_at(year, opt), model.reference_radius_m());
+}
+
+Eigen::Vector3d DipoleField::ecef(const Eigen::Vector3d& r) const {
+  const double R = r.norm();
+  if (!std::isfinite(R)) throw Error("dipole field: position is not finite");
+  if (R < kCoreRadius_m) throw Error("dipole field: radius is inside the Earth's core (3485 km)");
+  const Eigen::Vector3d rh = r / R;
+  // eq. 2.46
+  return k_ / (R * R * R) * (3.0 * p_.m_hat_ecef.dot(rh) * rh - p_.m_hat_ecef);
+}
+
+Eigen::Vector3d DipoleField::eci(const Eigen::Vector3d& r_eci, double theta_g) const {
+  const double R = r_eci.norm();
+  if (!std::isfinite(R) || !std::isfinite(theta_g)) throw Error("dipole field: input is not finite");
+  if (R < kCoreRadius_m) throw Error("dipole field: radius is inside the Earth's core (3485 km)");
+  const Eigen::Vector3d m = ecef_to_eci(p_.m_hat_ecef, theta_g);  // eq. 2.47-2.48
+  const Eigen::Vector3d rh = r_eci / R;
+  return k_ / (R * R * R) * (3.0 * m.dot(rh) * rh - m);  // eq. 2.49
+}
+
+}  // namespace magadcs::field

@@ -1,0 +1,520 @@
+// Spherical-harmonic synthesis of the main field (thesis eq. 2.29-2.37).
+//
+// With t = cos(theta), u = sin(theta) and P_n^m = u^m Q_n^m(t) (Schmidt semi-normalised), the
+// normalised form of eq. 2.35-2.36 reads
+//   Q_m^m = c_m,  c_0 = c_1 = 1,  c_m = c_(m-1) sqrt((2m-1)/(2m))           (eq. 2.35)
+//   Q_n^m = a_nm t Q_(n-1)^m - b_nm Q_(n-2)^m,                                (eq. 2.36)
+//   a_nm = (2n-1)/sqrt(n^2-m^2),  b_nm = sqrt((n-1)^2-m^2)/sqrt(n^2-m^2),
+// and its derivative Q' = dQ/dt follows by differentiating the recursion. Then
+//   dP_n^m/dtheta = m u^(m-1) t Q - u^(m+1) Q',   P_n^m / u = u^(m-1) Q,
+// so eq. 2.30 becomes, with rho = a/r and S = sum over n of rho^(n+2) (.) for each order m,
+//   B_r     =  sum_m u^m [cos(m phi) S((n+1) g Q) + sin(m phi) S((n+1) h Q)]
+//   B_theta = -sum_m { m u^(m-1) t [cos S(g Q) + sin S(h Q)] - u^(m+1) [cos S(g Q') + sin S(h Q')] }
+//   B_phi   =  sum_m m u^(m-1) [sin S(g Q) - cos S(h Q)]
+// which has no division by sin(theta) and holds at the poles. cos(m phi), sin(m phi) come from
+// the angle-addition recurrence, so a point costs one sqrt and two divisions, no trigonometry.
+// Time enters as g = g0 + tau dg/dt inside the sum (tau = year - segment start).
+#include "magadcs/field/model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "magadcs/error.hpp"
+
+namespace magadcs::field {
+namespace {
+
+constexpr double kNanoTesla = 1e-9;
+constexpr double kSecondsPerModelYear = 365.25 * 86400.0;
+
+// Formats up to three numbers; the format strings are all literals at the call sites.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wformat-nonliteral"
+std::string fmt(const char* f, double a, double b = 0.0, double c = 0.0) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, f, a, b, c);
+  return buf;
+}
+#pragma GCC diagnostic pop
+
+// Trigonometric quantities of a point, shared by every kernel.
+struct Point {
+  double rho;  // a / r
+  double t;    // cos(theta)
+  double u;    // sin(theta)
+  double cp;   // cos(phi)
+  double sp;   // sin(phi)
+};
+
+inline Point point_from_ecef(const Eigen::Vector3d& r, double a) {
+  const double rxy = std::hypot(r.x(), r.y());
+  const double rr = std::hypot(rxy, r.z());
+  Point p{a / rr, r.z() / rr, rxy / rr, 1.0, 0.0};
+  if (rxy > 0.0) {
+    p.cp = r.x() / rxy;
+    p.sp = r.y() / rxy;
+  }
+  return p;
+}
+
+inline Eigen::Vector3d spherical_to_ecef(const double b[3], const Point& p) {
+  const double bh = b[0] * p.u + b[1] * p.t;  // eq. 2.25-2.27, cos(delta) = u, sin(delta) = t
+  return {bh * p.cp - b[2] * p.sp, bh * p.sp + b[2] * p.cp, b[0] * p.t - b[1] * p.u};
+}
+
+struct Tables {
+  const double* rec;  // a_nm, b_nm per record
+  const double* cmm;
+  const int* off;
+};
+
+// One point. out = (B_r, B_theta, B_phi); with kRate also their time derivatives per year.
+template <bool kRate>
+void synthesize(const Tables& tb, const double* c, double tau, int nd, const Point& P,
+                double out[3], double dout[3]) {
+  double br = 0.0, bt = 0.0, bp = 0.0;
+  double dbr = 0.0, dbt = 0.0, dbp = 0.0;
+  double cm = 1.0, sm = 0.0;  // cos(m phi), sin(m phi)
+  double um = 1.0;            // u^m
+  double um1 = 0.0;           // u^(m-1), 0 for m = 0 where it is multiplied by m anyway
+  double rm = P.rho * P.rho;  // rho^(m+2)
+  for (int m = 0; m <= nd; ++m) {
+    const int k0 = tb.off[m];
+    const double* rec = tb.rec + 2 * k0;
+    const double* cc = c + 4 * k0;
+    double q = tb.cmm[m], dq = 0.0, q1 = 0.0, dq1 = 0.0;
+    double pw = rm;
+    double sg = 0, sh = 0, rg = 0, rh = 0, dg = 0, dh = 0;
+    double tsg = 0, tsh = 0, trg = 0, trh = 0, tdg = 0, tdh = 0;
+    for (int n = m, k = 0;;) {
+      const double wq = pw * q;
+      const double wr = (n + 1) * wq;
+      const double wd = pw * dq;
+      const double g = cc[4 * k] + tau * cc[4 * k + 2];
+      const double h = cc[4 * k + 1] + tau * cc[4 * k + 3];
+      sg += g * wq;
+      sh += h * wq;
+      rg += g * wr;
+      rh += h * wr;
+      dg += g * wd;
+      dh += h * wd;
+      if constexpr (kRate) {
+        const double gt = cc[4 * k + 2];
+        const double ht = cc[4 * k + 3];
+        tsg += gt * wq;
+        tsh += ht * wq;
+        trg += gt * wr;
+        trh += ht * wr;
+        tdg += gt * wd;
+        tdh += ht * wd;
+      }
+      if (++n > nd) break;
+      ++k;
+      const double a = rec[2 * k];
+      const double b = rec[2 * k + 1];
+      const double qn = a * P.t * q - b * q1;
+      const double dqn = a * (q + P.t * dq) - b * dq1;
+      q1 = q;
+      dq1 = dq;
+      q = qn;
+      dq = dqn;
+      pw *= P.rho;
+    }
+    const double mu1 = m * um1;
+    const double uu = um * P.u;
+    br += um * (cm * rg + sm * rh);
+    bt -= mu1 * P.t * (cm * sg + sm * sh) - uu * (cm * dg + sm * dh);
+    bp += mu1 * (sm * sg - cm * sh);
+    if constexpr (kRate) {
+      dbr += um * (cm * trg + sm * trh);
+      dbt -= mu1 * P.t * (cm * tsg + sm * tsh) - uu * (cm * tdg + sm * tdh);
+      dbp += mu1 * (sm * tsg - cm * tsh);
+    }
+    const double cn = cm * P.cp - sm * P.sp;
+    sm = sm * P.cp + cm * P.sp;
+    cm = cn;
+    um1 = um;
+    um = uu;
+    rm *= P.rho;
+  }
+  out[0] = br;
+  out[1] = bt;
+  out[2] = bp;
+  if constexpr (kRate) {
+    dout[0] = dbr;
+    dout[1] = dbt;
+    dout[2] = dbp;
+  }
+}
+
+// kW points at once: the same recursion with every scalar widened to a lane array, so that
+// the compiler vectorises across points.
+constexpr int kW = 8;
+
+void synthesize_block(const Tables& tb, const double* c, double tau, int nd, const Point* P,
+                      double out[3][kW]) {
+  double rho[kW], t[kW], u[kW], cp[kW], sp[kW];
+  for (int i = 0; i < kW; ++i) {
+    rho[i] = P[i].rho;
+    t[i] = P[i].t;
+    u[i] = P[i].u;
+    cp[i] = P[i].cp;
+    sp[i] = P[i].sp;
+  }
+  double br[kW] = {}, bt[kW] = {}, bp[kW] = {};
+  double cm[kW], sm[kW], um[kW], um1[kW], rm[kW];
+  for (int i = 0; i < kW; ++i) {
+    cm[i] = 1.0;
+    sm[i] = 0.0;
+    um[i] = 1.0;
+    um1[i] = 0.0;
+    rm[i] = rho[i] * rho[i];
+  }
+  for (int m = 0; m <= nd; ++m) {
+    const int k0 = tb.off[m];
+    const double* rec = tb.rec + 2 * k0;
+    const double* cc = c + 4 * k0;
+    double q[kW], dq[kW], q1[kW], dq1[kW], pw[kW];
+    double sg[kW] = {}, sh[kW] = {}, rg[kW] = {}, rh[kW] = {}, dg[kW] = {}, dh[kW] = {};
+    for (int i = 0; i < kW; ++i) {
+      q[i] = tb.cmm[m];
+      dq[i] = 0.0;
+      q1[i] = 0.0;
+      dq1[i] = 0.0;
+      pw[i] = rm[i];
+    }
+    for (int n = m, k = 0;;) {
+      const double g = cc[4 * k] + tau * cc[4 * k + 2];
+      const double h = cc[4 * k + 1] + tau * cc[4 * k + 3];
+      const double n1 = n + 1;
+#pragma omp simd
+      for (int i = 0; i < kW; ++i) {
+        const double wq = pw[i] * q[i];
+        const double wd = pw[i] * dq[i];
+        sg[i] += g * wq;
+        sh[i] += h * wq;
+        rg[i] += (n1 * g) * wq;
+        rh[i] += (n1 * h) * wq;
+        dg[i] += g * wd;
+        dh[i] += h * wd;
+      }
+      if (++n > nd) break;
+      ++k;
+      const double a = rec[2 * k];
+      const double b = rec[2 * k + 1];
+#pragma omp simd
+      for (int i = 0; i < kW; ++i) {
+        const double qn = a * t[i] * q[i] - b * q1[i];
+        const double dqn = a * (q[i] + t[i] * dq[i]) - b * dq1[i];
+        q1[i] = q[i];
+        dq1[i] = dq[i];
+        q[i] = qn;
+        dq[i] = dqn;
+        pw[i] *= rho[i];
+      }
+    }
+    const double md = m;
+#pragma omp simd
+    for (int i = 0; i < kW; ++i) {
+      const double mu1 = md * um1[i];
+      const double uu = um[i] * u[i];
+      br[i] += um[i] * (cm[i] * rg[i] + sm[i] * rh[i]);
+      bt[i] -= mu1 * t[i] * (cm[i] * sg[i] + sm[i] * sh[i]) - uu * (cm[i] * dg[i] + sm[i] * dh[i]);
+      bp[i] += mu1 * (sm[i] * sg[i] - cm[i] * sh[i]);
+      const double cn = cm[i] * cp[i] - sm[i] * sp[i];
+      sm[i] = sm[i] * cp[i] + cm[i] * sp[i];
+      cm[i] = cn;
+      um1[i] = um[i];
+      um[i] = uu;
+      rm[i] *= rho[i];
+    }
+  }
+  for (int i = 0; i < kW; ++i) {
+    out[0][i] = br[i];
+    out[1][i] = bt[i];
+    out[2][i] = bp[i];
+  }
+}
+
+void check_set(const CoefficientSet& s, const std::string& source, const char* what) {
+  if (s.degree < 1) throw Error(source + ": " + what + " has degree " + std::to_string(s.degree) + ", must be >= 1");
+  const auto n = static_cast<std::size_t>(coefficient_count(s.degree));
+  if (s.g.size() != n || s.h.size() != n) {
+    throw Error(source + ": " + what + " has " + std::to_string(s.g.size()) + " g and " +
+                std::to_string(s.h.size()) + " h coefficients, degree " + std::to_string(s.degree) +
+                " needs " + std::to_string(n));
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(s.g[i]) || !std::isfinite(s.h[i])) {
+      throw Error(source + ": " + what + " has a non-finite coefficient");
+    }
+  }
+}
+
+}  // namespace
+
+CoefficientSet CoefficientSet::zeros(int degree, double year) {
+  CoefficientSet s;
+  s.year = year;
+  s.degree = degree;
+  s.g.assign(static_cast<std::size_t>(coefficient_count(degree)), 0.0);
+  s.h = s.g;
+  return s;
+}
+
+FieldModel::FieldModel(ModelSpec spec) : spec_(std::move(spec)) {
+  const std::string& src = spec_.source.empty() ? spec_.name : spec_.source;
+  if (spec_.epochs.empty()) throw Error(src + ": the model has no coefficient epochs");
+  for (std::size_t i = 0; i < spec_.epochs.size(); ++i) {
+    check_set(spec_.epochs[i], src, ("epoch " + fmt("%.3f", spec_.epochs[i].year)).c_str());
+    if (!std::isfinite(spec_.epochs[i].year)) throw Error(src + ": an epoch year is not finite");
+    if (i > 0 && !(spec_.epochs[i].year > spec_.epochs[i - 1].year)) {
+      throw Error(src + ": epochs are not in increasing order at " + fmt("%.3f", spec_.epochs[i].year));
+    }
+    degree_ = std::max(degree_, spec_.epochs[i].degree);
+  }
+  if (spec_.secular_variation) check_set(*spec_.secular_variation, src, "secular variation");
+  if (!(spec_.reference_radius_m > kCoreRadius_m) || !std::isfinite(spec_.reference_radius_m)) {
+    throw Error(src + ": reference radius must be finite and above the core radius");
+  }
+  if (!(spec_.valid_to_year >= spec_.valid_from_year)) {
+    throw Error(src + ": valid span " + fmt("%.3f to %.3f", spec_.valid_from_year, spec_.valid_to_year) +
+                " is empty");
+  }
+  if (!(spec_.max_radius_m > spec_.reference_radius_m)) {
+    throw Error(src + ": maximum radius must exceed the reference radius");
+  }
+
+  // Recursion constants and packing: for each m, records n = m..N.
+  const int N = degree_;
+  offset_.resize(static_cast<std::size_t>(N + 1));
+  int k = 0;
+  for (int m = 0; m <= N; ++m) {
+    offset_[static_cast<std::size_t>(m)] = k;
+    k += N - m + 1;
+  }
+  rec_.assign(static_cast<std::size_t>(2 * k), 0.0);
+  cmm_.resize(static_cast<std::size_t>(N + 1));
+  for (int m = 0; m <= N; ++m) {
+    cmm_[static_cast<std::size_t>(m)] =
+        m <= 1 ? 1.0 : cmm_[static_cast<std::size_t>(m - 1)] * std::sqrt((2.0 * m - 1.0) / (2.0 * m));
+    for (int n = m + 1; n <= N; ++n) {
+      const auto r = static_cast<std::size_t>(2 * (offset_[static_cast<std::size_t>(m)] + n - m));
+      const double d = std::sqrt(double(n * n - m * m));
+      rec_[r] = (2.0 * n - 1.0) / d;
+      rec_[r + 1] = std::sqrt(double((n - 1) * (n - 1) - m * m)) / d;
+    }
+  }
+  auto pack = [&](const CoefficientSet& base, const CoefficientSet* rate, double span) {
+    Segment s;
+    s.t0_year = base.year;
+    s.c.assign(static_cast<std::size_t>(4 * k), 0.0);
+    for (int m = 0; m <= N; ++m) {
+      for (int n = std::max(m, 1); n <= N; ++n) {
+        const auto r = static_cast<std::size_t>(4 * (offset_[static_cast<std::size_t>(m)] + n - m));
+        s.c[r] = base.g_nm(n, m) * kNanoTesla;
+        s.c[r + 1] = base.h_nm(n, m) * kNanoTesla;
+        if (rate != nullptr) {
+          s.c[r + 2] = (rate->g_nm(n, m) - (span > 0 ? base.g_nm(n, m) : 0.0)) /
+                       (span > 0 ? span : 1.0) * kNanoTesla;
+          s.c[r + 3] = (rate->h_nm(n, m) - (span > 0 ? base.h_nm(n, m) : 0.0)) /
+                       (span > 0 ? span : 1.0) * kNanoTesla;
+        }
+      }
+    }
+    segments_.push_back(std::move(s));
+    segment_start_.push_back(base.year);
+  };
+  for (std::size_t i = 0; i + 1 < spec_.epochs.size(); ++i) {
+    pack(spec_.epochs[i], &spec_.epochs[i + 1], spec_.epochs[i + 1].year - spec_.epochs[i].year);
+  }
+  // After the last epoch: its secular variation (span 0 marks "rate given directly"), or with
+  // none, the last interval's rate continued (used only when extrapolating).
+  if (spec_.secular_variation) {
+    pack(spec_.epochs.back(), &*spec_.secular_variation, 0.0);
+  } else if (spec_.epochs.size() >= 2) {
+    Segment s = segments_.back();
+    const double dt = spec_.epochs.back().year - s.t0_year;
+    for (std::size_t r = 0; r < s.c.size(); r += 4) {
+      s.c[r] += dt * s.c[r + 2];
+      s.c[r + 1] += dt * s.c[r + 3];
+    }
+    s.t0_year = spec_.epochs.back().year;
+    segments_.push_back(std::move(s));
+    segment_start_.push_back(spec_.epochs.back().year);
+  } else {
+    pack(spec_.epochs.back(), nullptr, 0.0);
+  }
+}
+
+bool FieldModel::covers_year(double year) const {
+  return year >= spec_.valid_from_year && year <= spec_.valid_to_year;
+}
+
+int FieldModel::degree_for(const EvalOptions& opt) const {
+  if (opt.degree < 0) throw Error("degree " + std::to_string(opt.degree) + " is negative");
+  if (opt.degree > degree_) {
+    throw Error("degree " + std::to_string(opt.degree) + " exceeds the degree " +
+                std::to_string(degree_) + " of model " + spec_.name);
+  }
+  return opt.degree == 0 ? degree_ : opt.degree;
+}
+
+const FieldModel::Segment& FieldModel::segment_for(double year, const EvalOptions& opt,
+                                                   double& tau) const {
+  if (!std::isfinite(year)) throw Error("field model " + spec_.name + ": time is not finite");
+  if (!opt.extrapolate && !covers_year(year)) {
+    throw Error("field model " + spec_.name + ": year " + fmt("%.4f", year) +
+                " is outside its valid span " +
+                fmt("%.4f to %.4f", spec_.valid_from_year, spec_.valid_to_year) +
+                " (ask to extrapolate to continue it linearly)");
+  }
+  auto it = std::upper_bound(segment_start_.begin(), segment_start_.end(), year);
+  std::size_t i = it == segment_start_.begin() ? 0 : static_cast<std::size_t>(it - segment_start_.begin()) - 1;
+  tau = year - segments_[i].t0_year;
+  return segments_[i];
+}
+
+void FieldModel::check_radius(double r_m, const EvalOptions& opt) const {
+  if (!std::isfinite(r_m)) throw Error("field model " + spec_.name + ": position is not finite");
+  if (r_m < kCoreRadius_m) {
+    throw Error("field model " + spec_.name + ": radius " + fmt("%.3f", r_m / 1e3) +
+                " km is inside the Earth's core (3485 km), where no main-field model applies");
+  }
+  if (r_m > spec_.max_radius_m && !opt.extrapolate) {
+    throw Error("field model " + spec_.name + ": radius " + fmt("%.3f", r_m / 1e3) +
+                " km is beyond the model's range of " + fmt("%.3f", spec_.max_radius_m / 1e3) +
+                " km (ask to extrapolate to evaluate it there)");
+  }
+}
+
+void FieldModel::check(double year, double r_m, const EvalOptions& opt) const {
+  double tau = 0.0;
+  (void)segment_for(year, opt, tau);
+  (void)degree_for(opt);
+  check_radius(r_m, opt);
+}
+
+CoefficientSet FieldModel::coefficients_at(double year, const EvalOptions& opt) const {
+  double tau = 0.0;
+  const Segment& s = segment_for(year, opt, tau);
+  const int nd = degree_for(opt);
+  CoefficientSet out = CoefficientSet::zeros(nd, year);
+  for (int m = 0; m <= nd; ++m) {
+    for (int n = std::max(m, 1); n <= nd; ++n) {
+      const auto r = static_cast<std::size_t>(4 * (offset_[static_cast<std::size_t>(m)] + n - m));
+      const auto i = static_cast<std::size_t>(coefficient_index(n, m));
+      out.g[i] = (s.c[r] + tau * s.c[r + 2]) / kNanoTesla;
+      out.h[i] = (s.c[r + 1] + tau * s.c[r + 3]) / kNanoTesla;
+    }
+  }
+  return out;
+}
+
+SphericalField FieldModel::spherical(double year, const Geocentric& p, const EvalOptions& opt) const {
+  if (!std::isfinite(p.colat_rad) || !std::isfinite(p.lon_rad)) {
+    throw Error("field model " + spec_.name + ": position is not finite");
+  }
+  if (p.colat_rad < 0.0 || p.colat_rad > M_PI) {
+    throw Error("field model " + spec_.name + ": co-latitude " + fmt("%.6f", p.colat_rad * 180 / M_PI) +
+                " deg is outside 0..180 deg");
+  }
+  check_radius(p.r_m, opt);
+  double tau = 0.0;
+  const Segment& s = segment_for(year, opt, tau);
+  const int nd = degree_for(opt);
+  const Point P{spec_.reference_radius_m / p.r_m, std::cos(p.colat_rad), std::sin(p.colat_rad),
+                std::cos(p.lon_rad), std::sin(p.lon_rad)};
+  double b[3];
+  synthesize<false>({rec_.data(), cmm_.data(), offset_.data()}, s.c.data(), tau, nd, P, b, nullptr);
+  return {b[0], b[1], b[2]};
+}
+
+Eigen::Vector3d FieldModel::ecef(double year, const Eigen::Vector3d& r_ecef_m,
+                                 const EvalOptions& opt) const {
+  check_radius(r_ecef_m.norm(), opt);
+  double tau = 0.0;
+  const Segment& s = segment_for(year, opt, tau);
+  const int nd = degree_for(opt);
+  const Point P = point_from_ecef(r_ecef_m, spec_.reference_radius_m);
+  double b[3];
+  synthesize<false>({rec_.data(), cmm_.data(), offset_.data()}, s.c.data(), tau, nd, P, b, nullptr);
+  return spherical_to_ecef(b, P);
+}
+
+FieldAndRate FieldModel::ecef_with_rate(double year, const Eigen::Vector3d& r_ecef_m,
+                                        const EvalOptions& opt) const {
+  check_radius(r_ecef_m.norm(), opt);
+  double tau = 0.0;
+  const Segment& s = segment_for(year, opt, tau);
+  const int nd = degree_for(opt);
+  const Point P = point_from_ecef(r_ecef_m, spec_.reference_radius_m);
+  double b[3];
+  double db[3];
+  synthesize<true>({rec_.data(), cmm_.data(), offset_.data()}, s.c.data(), tau, nd, P, b, db);
+  return {spherical_to_ecef(b, P), spherical_to_ecef(db, P) / kSecondsPerModelYear};
+}
+
+Eigen::Vector3d FieldModel::eci(double year, const Eigen::Vector3d& r_eci_m, double theta_g_rad,
+                                const EvalOptions& opt) const {
+  if (!std::isfinite(theta_g_rad)) throw Error("Earth rotation angle is not finite");
+  return ecef_to_eci(ecef(year, eci_to_ecef(r_eci_m, theta_g_rad), opt), theta_g_rad);
+}
+
+MagneticElements FieldModel::geodetic(double year, const Geodetic& p, const EvalOptions& opt,
+                                      const Ellipsoid& e) const {
+  const Eigen::Vector3d r = geodetic_to_ecef(p, e);
+  check_radius(r.norm(), opt);
+  double tau = 0.0;
+  const Segment& s = segment_for(year, opt, tau);
+  const int nd = degree_for(opt);
+  const Point P = point_from_ecef(r, spec_.reference_radius_m);
+  double b[3];
+  synthesize<false>({rec_.data(), cmm_.data(), offset_.data()}, s.c.data(), tau, nd, P, b, nullptr);
+  // epsilon = lambda - delta (eq. 2.23), delta the geocentric latitude: cos(delta) = u, sin = t.
+  const double cl = std::cos(p.lat_rad);
+  const double sl = std::sin(p.lat_rad);
+  const double ce = cl * P.u + sl * P.t;
+  const double se = sl * P.u - cl * P.t;
+  const double X = -b[1] * ce - b[0] * se;  // eq. 2.20
+  const double Y = b[2];                    // eq. 2.21
+  const double Z = b[1] * se - b[0] * ce;   // eq. 2.22
+  return elements_from_ned(X, Y, Z);
+}
+
+void FieldModel::ecef_batch(double year, std::span<const Eigen::Vector3d> r_ecef_m,
+                            std::span<Eigen::Vector3d> B_ecef_T, const EvalOptions& opt) const {
+  if (r_ecef_m.size() != B_ecef_T.size()) {
+    throw Error("ecef_batch: " + std::to_string(r_ecef_m.size()) + " positions but room for " +
+                std::to_string(B_ecef_T.size()) + " results");
+  }
+  double tau = 0.0;
+  const Segment& s = segment_for(year, opt, tau);
+  const int nd = degree_for(opt);
+  for (std::size_t i = 0; i < r_ecef_m.size(); ++i) {
+    try {
+      check_radius(r_ecef_m[i].norm(), opt);
+    } catch (const Error& e) {
+      throw Error("point " + std::to_string(i) + ": " + e.what());
+    }
+  }
+  const Tables tb{rec_.data(), cmm_.data(), offset_.data()};
+  Point P[kW];
+  double out[3][kW];
+  const std::size_t n = r_ecef_m.size();
+  for (std::size_t i0 = 0; i0 < n; i0 += kW) {
+    const std::size_t len = std::min<std::size_t>(kW, n - i0);
+    for (std::size_t j = 0; j < kW; ++j) {
+      P[j] = point_from_ecef(r_ecef_m[i0 + std::min(j, len - 1)], spec_.reference_radius_m);
+    }
+    synthesize_block(tb, s.c.data(), tau, nd, P, out);
+    for (std::size_t j = 0; j < len; ++j) {
+      const double b[3] = {out[0][j], out[1][j], out[2][j]};
+      B_ecef_T[i0 + j] = spherical_to_ecef(b, P[j]);
+    }
+  }
+}
+
+}  // namespace magadcs::field

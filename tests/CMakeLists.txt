@@ -1,0 +1,19 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(magadcs_tests
+  time/test_epoch.cpp
+  field/test_reference_values.cpp
+  field/test_gmt.cpp
+  field/test_model.cpp
+  field/test_dipole.cpp
+  field/test_loaders.cpp)
+target_include_directories(magadcs_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(magadcs_tests PRIVATE magadcs magadcs_options GTest::gtest_main)
+target_compile_definitions(magadcs_tests PRIVATE
+  MAGADCS_SHARED_DIR="${MAGADCS_SHARED_DIR}"
+  MAGADCS_GEOMAGNETISM_DIR="${MAGADCS_GEOMAGNETISM_DIR}"
+  MAGADCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(magadcs_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+add_subdirectory(cli)

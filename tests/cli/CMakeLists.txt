@@ -1,0 +1,1 @@
+add_test(NAME cli_version COMMAND magadcs_cli --version)
