@@ -1,1 +1,2 @@
-
+add_executable(truncation_accuracy truncation_accuracy.cpp)
+target_link_libraries(truncation_accuracy PRIVATE magadcs magadcs_options)

@@ -285,14 +285,15 @@ ModelSpec read_model_file(const std::string& path) {
   // Tell the format from the first line that is not a comment.
   std::string line;
   std::vector<std::string_view> tok;
-  while (std::getline(f, line)) {
+  bool found = false;
+  while (!found && std::getline(f, line)) {
     tok = split_ws(line);
-    if (!tok.empty() && tok[0].front() != '#') break;
+    found = !tok.empty() && tok[0].front() != '#';
   }
-  if (tok.empty()) throw Error(path + ": the file holds no coefficients");
+  if (!found) throw Error(path + ": the file holds no coefficients");
   f.clear();
   f.seekg(0);
-  if (tok[0] == "c/s" || tok[0] == "g/h") return read_igrf_table(f, path);
+  if (tok[0] == "c/s" || tok[0] == "g/h" || tok[0] == "g" || tok[0] == "h") return read_igrf_table(f, path);
   if (tok.size() >= 5) return read_shc(f, path);
   if (tok.size() >= 2) return read_cof(f, path);
   throw Error(path + ": not an IGRF table, SHC or COF coefficient file");

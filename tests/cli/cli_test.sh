@@ -1,0 +1,64 @@
+#!/bin/sh
+# Command-line tests of `magadcs field`: cli_test.sh MAGADCS CASE [SHARED_DIR]
+# Each case checks output, standard error and exit status; it prints what failed and exits 1.
+set -u
+bin=$1; case_name=$2; shared=${3:-}
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL [$case_name]: $*"; echo "--- stdout"; cat "$tmp/out"; echo "--- stderr"; cat "$tmp/err"; exit 1; }
+run() { "$bin" "$@" >"$tmp/out" 2>"$tmp/err"; echo $? >"$tmp/rc"; }
+run_in() { input=$1; shift; printf "$input" | "$bin" "$@" >"$tmp/out" 2>"$tmp/err"; echo $? >"$tmp/rc"; }
+rc() { cat "$tmp/rc"; }
+has() { grep -q -- "$2" "$tmp/$1" || fail "$1 lacks '$2'"; }
+
+case $case_name in
+version)
+  run --version; [ "$(rc)" = 0 ] || fail "exit $(rc)"; has out '^magadcs [0-9]*\.[0-9]*\.[0-9]*$' ;;
+help)
+  run --help; [ "$(rc)" = 0 ] || fail "exit $(rc)"; has out 'field'
+  run field --help; [ "$(rc)" = 0 ] || fail "exit $(rc)"; has out '--model'; has out '--degree'; has out 'lat_deg' ;;
+single_point)
+  # IAGA test value (IGRF-14, 1900, colat 175, lon -150, r 6300 km): X -5072.93 Y 10620.34 Z -67233.55
+  [ -f "$shared/data/igrf/igrf14coeffs.txt" ] || { echo "skipped: shared data absent"; exit 0; }
+  run field --model "$shared/data/igrf/igrf14coeffs.txt" --r-km 6300 --colat 175 --lon -150 --year 1900
+  [ "$(rc)" = 0 ] || fail "exit $(rc)"
+  has out '^year,X_nT,Y_nT,Z_nT,H_nT,F_nT,I_deg,D_deg$'
+  has out '^1900.000000,-5072.92[0-9]*,10620.33[0-9]*,-67233.55[0-9]*,' ;;
+json)
+  run field --model wmm-2025 --lat 45 --lon 10 --alt-km 400 --date 2026-01-01 --format json
+  [ "$(rc)" = 0 ] || fail "exit $(rc)"
+  python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert 20000 < d["F_nT"] < 60000, d' "$tmp/out" || fail "bad JSON" ;;
+bad_line)
+  # line 3 is malformed, line 4 is outside the model's span: both reported, the others printed
+  run_in 'lat_deg,lon_deg,alt_km,year\n10,20,400,2026.5\n10,x,400,2026.5\n10,20,400,2031.0\n-30,100,500,2027\n' field --model wmm-2025
+  [ "$(rc)" = 1 ] || fail "exit $(rc), want 1"
+  has err '^error: stdin:3: column lon_deg'
+  has err '^error: stdin:4: .*outside its valid span'
+  has err '2 lines failed'
+  [ "$(grep -c '' "$tmp/out")" = 3 ] || fail "want header + 2 rows"
+  has out '^lat_deg,lon_deg,alt_km,year,X_nT,'
+  has out '^-30,100,500,2027,' ;;
+extrapolate_warns)
+  run_in 'lat_deg,lon_deg,alt_km,year\n10,20,400,2031.0\n' field --model wmm-2025 --extrapolate
+  [ "$(rc)" = 0 ] || fail "exit $(rc)"; has err '^warning: line 2: year 2031.0000 is outside' ;;
+bad_header)
+  run_in 'lat_deg,lon_deg,height\n' field
+  [ "$(rc)" = 2 ] || fail "exit $(rc), want 2"; has err "unknown column 'height'" ;;
+unknown_model)
+  run field --model igrf-99 --lat 0 --lon 0 --alt-km 0 --year 2026
+  [ "$(rc)" = 2 ] || fail "exit $(rc), want 2"; has err "^error: unknown field model 'igrf-99'" ;;
+bad_point)
+  run field --lat 95 --lon 0 --alt-km 0 --year 2026
+  [ "$(rc)" = 2 ] || fail "exit $(rc)"; has err 'lat_deg 95'
+  run field --r-km 3000 --colat 10 --lon 0 --year 2026
+  [ "$(rc)" = 2 ] || fail "exit $(rc)"; has err "inside the Earth's core"
+  run field --lat 10 --lon 0 --alt-km 0 --year 2015
+  [ "$(rc)" = 2 ] || fail "exit $(rc)"; has err 'no built-in field model covers 2015' ;;
+frames)
+  # ECEF and ECI have the same magnitude as F; ECI rotates by GMST
+  run field --model wmm-2025 --lat 0 --lon 0 --alt-km 500 --date 2026-03-20T00:00:00 --frame ecef
+  [ "$(rc)" = 0 ] || fail "exit $(rc)"; has out '^year,Bx_ecef_nT,By_ecef_nT,Bz_ecef_nT$'
+  run field --model wmm-2025 --lat 0 --lon 0 --alt-km 500 --date 2026-03-20T00:00:00 --frame eci
+  [ "$(rc)" = 0 ] || fail "exit $(rc)"; has out '^year,Bx_eci_nT,By_eci_nT,Bz_eci_nT$' ;;
+*) echo "unknown case $case_name"; exit 2 ;;
+esac
+echo "ok [$case_name]"

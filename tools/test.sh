@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# The whole test suite: install what is missing, then build and run the GoogleTest suite and
+# the command-line tests through ctest, in a Release build and again under AddressSanitizer +
+# UndefinedBehaviorSanitizer. Tests that need ../shared skip with a message where it is absent.
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+"$root/tools/bootstrap.sh"
+jobs=$(nproc)
+
+echo "== Release build: tests and benchmarks (benchmarks are built, not run: bench/run_field_bench.sh)"
+cmake -S "$root" -B "$root/build/release" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$root/build/release" -j "$jobs"
+ctest --test-dir "$root/build/release" --output-on-failure -j "$jobs"
+
+echo "== ASan + UBSan build"
+cmake -S "$root" -B "$root/build/asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMAGADCS_SANITIZE=ON \
+      -DMAGADCS_BUILD_BENCH=OFF >/dev/null
+cmake --build "$root/build/asan" -j "$jobs"
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --test-dir "$root/build/asan" --output-on-failure -j "$jobs"
