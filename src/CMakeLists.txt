@@ -14,6 +14,7 @@ add_library(magadcs
   field/geodesy.cpp
   field/loaders.cpp
   field/dipole.cpp
+  field/accuracy.cpp
   ${builtin_cpp})
 target_include_directories(magadcs
   PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/include

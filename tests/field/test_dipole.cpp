@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "magadcs/error.hpp"
+#include "magadcs/field/accuracy.hpp"
 #include "magadcs/field/dipole.hpp"
 #include "magadcs/field/loaders.hpp"
 
@@ -75,6 +76,47 @@ TEST(Dipole, AxialDipole) {
   EXPECT_THROW((void)d.ecef({1e6, 0.0, 0.0}), Error);
   EXPECT_THROW((void)d.ecef({NAN, 0.0, 0.0}), Error);
   EXPECT_THROW(DipoleField::tilted(CoefficientSet::zeros(1)), Error);
+}
+
+}  // namespace
+}  // namespace magadcs::field
+
+namespace magadcs::field {
+namespace {
+
+// Thesis sec. 2.3.3: quadrupole within 20 % in magnitude and 10 deg in direction beyond
+// 1.2 R_E; tilted dipole about 9 % and 7 deg beyond 3 R_E. Measured here (docs/field.md, thesis
+// table at 2000, 20000 points a shell): the quadrupole claim holds from 1.5 R_E out (at 1.2 R_E
+// it is 28 % and 15.5 deg); the dipole's direction claim holds at 3 R_E (6.8 deg) but its
+// magnitude error reaches 11.3 % there (RMS 5.5 %). The test pins those findings with 2000
+// points a shell: the maxima over fewer points are a little lower, so bounds are one-sided.
+TEST(Truncation, ThesisAccuracyClaims) {
+  const FieldModel m = builtin_model("thesis-b1");
+  const EvalOptions full{0, true};
+  auto trunc = [&](int n) { return [&m, n](const Eigen::Vector3d& r) { return m.ecef(2000.0, r, {n, true}); }; };
+  auto ref = [&](const Eigen::Vector3d& r) { return m.ecef(2000.0, r, full); };
+  const double re = m.reference_radius_m();
+  const double deg = M_PI / 180.0;
+  for (double k : {1.5, 2.0, 3.0, 4.0}) {
+    const ShellError q = shell_error(trunc(2), ref, k * re, 2000);
+    EXPECT_LT(q.max_magnitude, 0.20) << k;
+    EXPECT_LT(q.max_angle_rad, 10.0 * deg) << k;
+  }
+  const ShellError q12 = shell_error(trunc(2), ref, 1.2 * re, 2000);
+  EXPECT_GT(q12.max_magnitude, 0.20) << "the thesis's 1.2 R_E claim fails: measured";
+  const ShellError d3 = shell_error(trunc(1), ref, 3.0 * re, 2000);
+  EXPECT_LT(d3.max_angle_rad, 7.0 * deg);
+  EXPECT_GT(d3.max_magnitude, 0.09);
+  EXPECT_LT(d3.max_magnitude, 0.12);
+  EXPECT_LT(d3.rms_magnitude, 0.09);
+  // Errors shrink outward.
+  double last = 1.0;
+  for (double k : {1.0, 1.2, 2.0, 4.0, 6.6}) {
+    const double e = shell_error(trunc(1), ref, k * re, 500).max_angle_rad;
+    EXPECT_LT(e, last) << k;
+    last = e;
+  }
+  EXPECT_THROW(shell_error(trunc(1), ref, 7e6, 0), Error);
 }
 
 }  // namespace
