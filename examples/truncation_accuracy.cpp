@@ -1,6 +1,6 @@
 // How good are the dipole and quadrupole truncations of the main field? (thesis sec. 2.3.3)
 //
-// For spherical shells r = k R_E, compares the truncated fields with the full model on 20000
+// For spherical shells r = k R_E (1.06 R_E: 380 km, the HokieSat orbit), compares the truncated fields with the full model on 20000
 // points spread evenly over each shell: the largest and the RMS relative error in magnitude,
 // and the largest angle between the two vectors. Prints a Markdown table (docs/field.md holds
 // its output).
@@ -32,12 +32,12 @@ int main(int argc, char** argv) try {
   std::printf("| r / R_E | quadrupole (deg 2): max / RMS magnitude, max direction | "
               "tilted dipole (deg 1): max / RMS magnitude, max direction | "
               "axial dipole: max / RMS magnitude, max direction |\n|---|---|---|---|\n");
-  for (double k : {1.0, 1.2, 1.5, 2.0, 3.0, 4.0, 6.6}) {
+  for (double k : {1.0, 1.06, 1.2, 1.5, 2.0, 3.0, 4.0, 6.6}) {
     const double r = k * model.reference_radius_m();
     const mf::ShellError e[3] = {
         mf::shell_error(truncated(2), reference, r), mf::shell_error(truncated(1), reference, r),
         mf::shell_error([&](const Eigen::Vector3d& p) { return axial.ecef(p); }, reference, r)};
-    std::printf("| %.1f |", k);
+    std::printf("| %.2f |", k);
     for (const auto& x : e) {
       std::printf(" %.1f %% / %.1f %%, %.1f deg |", 100 * x.max_magnitude, 100 * x.rms_magnitude,
                   x.max_angle_rad * 180.0 / M_PI);
