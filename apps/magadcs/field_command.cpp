@@ -323,9 +323,8 @@ int run_csv(const FieldArgs& a, Evaluator& ev, std::istream& in, const std::stri
 
 std::function<int()> add_field_command(CLI::App& app) {
   auto args = std::make_shared<FieldArgs>();
-  CLI::App* sub = app.add_subcommand(
-      "field",
-      "Evaluate the geomagnetic main field.\n"
+  CLI::App* sub = app.add_subcommand("field", "Evaluate the geomagnetic main field (IGRF, WMM, any coefficient file)");
+  sub->footer(
       "One point from flags, or many from CSV (standard input or --input) whose header names the\n"
       "columns: geodetic lat_deg,lon_deg,alt_km (WGS84) or geocentric r_km,colat_deg,lon_deg, and a\n"
       "time column date (UTC, ISO 8601) or year (decimal). Output: CSV with a header naming columns\n"
