@@ -8,7 +8,7 @@
 #include "magadcs/error.hpp"
 #include "magadcs/version.hpp"
 
-int main(int argc, char** argv) {
+int main(int argc, char** argv) try {
   CLI::App app{
       "magadcs: design and verify magnetorquer-only three-axis attitude control of small "
       "satellites.\nUnits: SI in the library; nT, km and degrees at this command line, as labelled."};
@@ -30,4 +30,7 @@ int main(int argc, char** argv) {
     return 3;
   }
   return 0;
+} catch (const std::exception& e) {
+  std::cerr << "error: internal: " << e.what() << "\n";
+  return 3;
 }

@@ -48,7 +48,7 @@ class DipoleField {
   [[nodiscard]] Eigen::Vector3d eci(const Eigen::Vector3d& r_eci_m, double theta_g_rad) const;
 
  private:
-  DipoleField(DipoleParameters p, double a) : p_(p), k_(a * a * a * p.H0_T) {}
+  DipoleField(const DipoleParameters& p, double a) : p_(p), k_(a * a * a * p.H0_T) {}
   DipoleParameters p_;
   double k_;  // a^3 H0 [T m^3]
 };
