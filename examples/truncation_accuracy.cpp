@@ -1,9 +1,9 @@
 // How good are the dipole and quadrupole truncations of the main field? (thesis sec. 2.3.3)
 //
-// For spherical shells r = k R_E (1.06 R_E: 380 km, the HokieSat orbit), compares the truncated fields with the full model on 20000
-// points spread evenly over each shell: the largest and the RMS relative error in magnitude,
-// and the largest angle between the two vectors. Prints a Markdown table (docs/field.md holds
-// its output).
+// For spherical shells r = k R_E (1.06 R_E: 380 km, the HokieSat orbit), compares the truncated fields with
+// the full model on 20000 points spread evenly over each shell: the largest and the RMS relative error in
+// magnitude, and the largest angle between the two vectors. Prints a Markdown table (docs/field.md holds its
+// output).
 //
 //   truncation_accuracy [MODEL] [YEAR]     default: thesis-b1 2000.0
 #include <cmath>
@@ -29,9 +29,10 @@ int main(int argc, char** argv) try {
   auto reference = truncated(0);
   std::printf("Model %s at %.2f (degree %d); 20000 points per shell; errors relative to the full model.\n\n",
               model.name().c_str(), year, model.degree());
-  std::printf("| r / R_E | quadrupole (deg 2): max / RMS magnitude, max direction | "
-              "tilted dipole (deg 1): max / RMS magnitude, max direction | "
-              "axial dipole: max / RMS magnitude, max direction |\n|---|---|---|---|\n");
+  std::printf(
+      "| r / R_E | quadrupole (deg 2): max / RMS magnitude, max direction | "
+      "tilted dipole (deg 1): max / RMS magnitude, max direction | "
+      "axial dipole: max / RMS magnitude, max direction |\n|---|---|---|---|\n");
   for (double k : {1.0, 1.06, 1.2, 1.5, 2.0, 3.0, 4.0, 6.6}) {
     const double r = k * model.reference_radius_m();
     const mf::ShellError e[3] = {

@@ -27,7 +27,7 @@ inline std::string read_text(const std::string& path) {
 }  // namespace magadcs::test
 
 // Skips the test, saying which file is missing, when a reference file is absent.
-#define MAGADCS_REQUIRE_FILE(path)                                                       \
-  do {                                                                                   \
+#define MAGADCS_REQUIRE_FILE(path)                                                           \
+  do {                                                                                       \
     if (!std::filesystem::exists(path)) GTEST_SKIP() << "reference file absent: " << (path); \
   } while (0)

@@ -83,10 +83,14 @@ class Evaluator {
     if (a.frame != "ned" && a.frame != "ecef" && a.frame != "eci" && a.frame != "spherical") {
       throw Error("--frame '" + a.frame + "': must be ned, ecef, eci or spherical");
     }
-    if (a.format != "csv" && a.format != "json") throw Error("--format '" + a.format + "': must be csv or json");
-    if (a.ellipsoid == "wgs84") ell_ = field::Ellipsoid::wgs84();
-    else if (a.ellipsoid == "igrf") ell_ = field::Ellipsoid::igrf_fortran();
-    else throw Error("--ellipsoid '" + a.ellipsoid + "': must be wgs84 or igrf");
+    if (a.format != "csv" && a.format != "json")
+      throw Error("--format '" + a.format + "': must be csv or json");
+    if (a.ellipsoid == "wgs84")
+      ell_ = field::Ellipsoid::wgs84();
+    else if (a.ellipsoid == "igrf")
+      ell_ = field::Ellipsoid::igrf_fortran();
+    else
+      throw Error("--ellipsoid '" + a.ellipsoid + "': must be wgs84 or igrf");
     if (a.degree < 0) throw Error("--degree " + std::to_string(a.degree) + ": must be >= 1");
     if (!a.model.empty()) model(a.model);  // fail early on a bad model
   }
@@ -104,8 +108,8 @@ class Evaluator {
     const field::FieldModel& m = model(name);
     field::EvalOptions opt{args_.degree, args_.extrapolate};
     if (opt.degree > m.degree()) {
-      throw Error("--degree " + std::to_string(opt.degree) + " exceeds the degree " + std::to_string(m.degree()) +
-                  " of model " + m.name());
+      throw Error("--degree " + std::to_string(opt.degree) + " exceeds the degree " +
+                  std::to_string(m.degree()) + " of model " + m.name());
     }
     Eigen::Vector3d r_ecef;
     field::Geocentric gc{};
@@ -141,7 +145,8 @@ class Evaluator {
         const auto s = m.spherical(q.year, gc, opt);
         e = field::elements_from_ned(-s.theta_T, s.phi_T, -s.r_T);
       }
-      return {e.X_T * kNT, e.Y_T * kNT, e.Z_T * kNT, e.H_T * kNT, e.F_T * kNT, e.I_rad / kDeg, e.D_rad / kDeg};
+      return {e.X_T * kNT, e.Y_T * kNT,    e.Z_T * kNT,   e.H_T * kNT,
+              e.F_T * kNT, e.I_rad / kDeg, e.D_rad / kDeg};
     }
     if (args_.frame == "spherical") {
       const auto s = m.spherical(q.year, gc, opt);
@@ -179,7 +184,8 @@ int run_single(const FieldArgs& a, Evaluator& ev) {
   Query q;
   const bool geodetic = a.lat_deg || a.alt_km;
   const bool geocentric = a.r_km || a.colat_deg;
-  if (geodetic && geocentric) throw Error("give either --lat/--lon/--alt-km or --r-km/--colat/--lon, not both");
+  if (geodetic && geocentric)
+    throw Error("give either --lat/--lon/--alt-km or --r-km/--colat/--lon, not both");
   if (!a.lon_deg) throw Error("--lon is required for a single point");
   if (geodetic) {
     if (!a.lat_deg || !a.alt_km) throw Error("a geodetic point needs --lat, --lon and --alt-km");
@@ -224,9 +230,11 @@ int run_csv(const FieldArgs& a, Evaluator& ev, std::istream& in, const std::stri
   std::vector<std::string> header;
   while (std::getline(in, line)) {
     ++lineno;
-    if (line.find_first_not_of(" \t\r") != std::string::npos && line[line.find_first_not_of(" \t")] != '#') break;
+    if (line.find_first_not_of(" \t\r") != std::string::npos && line[line.find_first_not_of(" \t")] != '#')
+      break;
   }
-  if (lineno == 0 || line.empty()) throw Error(source + ": no header line (expected e.g. 'lat_deg,lon_deg,alt_km,date')");
+  if (lineno == 0 || line.empty())
+    throw Error(source + ": no header line (expected e.g. 'lat_deg,lon_deg,alt_km,date')");
   header = split_csv(line);
   std::map<std::string, std::size_t> col;
   for (std::size_t i = 0; i < header.size(); ++i) {
@@ -249,7 +257,8 @@ int run_csv(const FieldArgs& a, Evaluator& ev, std::istream& in, const std::stri
                 "(geocentric)");
   }
   if (col.count("date") == col.count("year")) {
-    throw Error(source + ":" + std::to_string(lineno) + ": the header must name one time column, date or year");
+    throw Error(source + ":" + std::to_string(lineno) +
+                ": the header must name one time column, date or year");
   }
   const auto outcols = ev.output_columns();
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
@@ -299,8 +308,10 @@ int run_csv(const FieldArgs& a, Evaluator& ev, std::istream& in, const std::stri
         nlohmann::ordered_json j;
         j["line"] = lineno;
         for (std::size_t i = 0; i < header.size(); ++i) {
-          if (header[i] == "date") j[header[i]] = f[i];
-          else j[header[i]] = parse_number(f[i], header[i]);
+          if (header[i] == "date")
+            j[header[i]] = f[i];
+          else
+            j[header[i]] = parse_number(f[i], header[i]);
         }
         if (!col.count("year")) j["year"] = q.year;
         for (std::size_t i = 0; i < outcols.size(); ++i) j[outcols[i]] = v[i];
@@ -323,7 +334,8 @@ int run_csv(const FieldArgs& a, Evaluator& ev, std::istream& in, const std::stri
 
 std::function<int()> add_field_command(CLI::App& app) {
   auto args = std::make_shared<FieldArgs>();
-  CLI::App* sub = app.add_subcommand("field", "Evaluate the geomagnetic main field (IGRF, WMM, any coefficient file)");
+  CLI::App* sub =
+      app.add_subcommand("field", "Evaluate the geomagnetic main field (IGRF, WMM, any coefficient file)");
   sub->footer(
       "One point from flags, or many from CSV (standard input or --input) whose header names the\n"
       "columns: geodetic lat_deg,lon_deg,alt_km (WGS84) or geocentric r_km,colat_deg,lon_deg, and a\n"

@@ -9,8 +9,8 @@
 namespace magadcs::field {
 
 ShellError shell_error(const std::function<Eigen::Vector3d(const Eigen::Vector3d&)>& approx,
-                       const std::function<Eigen::Vector3d(const Eigen::Vector3d&)>& reference,
-                       double r_m, int points) {
+                       const std::function<Eigen::Vector3d(const Eigen::Vector3d&)>& reference, double r_m,
+                       int points) {
   if (points < 1) throw Error("shell_error: points must be >= 1");
   if (!(r_m > 0.0) || !std::isfinite(r_m)) throw Error("shell_error: radius must be positive and finite");
   ShellError e{0.0, 0.0, 0.0};

@@ -11,12 +11,13 @@ namespace {
 
 DipoleParameters from_vector(const Eigen::Vector3d& g_nT) {
   const double H0 = g_nT.norm();  // eq. 2.40
-  if (!(H0 > 0.0) || !std::isfinite(H0)) throw Error("dipole coefficients g10, g11, h11 are all zero or not finite");
+  if (!(H0 > 0.0) || !std::isfinite(H0))
+    throw Error("dipole coefficients g10, g11, h11 are all zero or not finite");
   DipoleParameters p{};
   p.H0_T = H0 * 1e-9;
   p.m_hat_ecef = g_nT / H0;
   p.coelevation_rad = std::acos(std::clamp(p.m_hat_ecef.z(), -1.0, 1.0));  // eq. 2.41
-  p.east_longitude_rad = std::atan2(p.m_hat_ecef.y(), p.m_hat_ecef.x());  // eq. 2.42
+  p.east_longitude_rad = std::atan2(p.m_hat_ecef.y(), p.m_hat_ecef.x());   // eq. 2.42
   const Eigen::Vector3d north = p.m_hat_ecef.z() < 0.0 ? Eigen::Vector3d(-p.m_hat_ecef) : p.m_hat_ecef;
   p.north_pole_lat_rad = std::asin(std::clamp(north.z(), -1.0, 1.0));
   double lon = std::atan2(north.y(), north.x());
@@ -32,9 +33,7 @@ DipoleParameters dipole_parameters(const CoefficientSet& c) {
   return from_vector({c.g_nm(1, 1), c.h_nm(1, 1), c.g_nm(1, 0)});
 }
 
-DipoleField DipoleField::tilted(const CoefficientSet& c, double a) {
-  return {dipole_parameters(c), a};
-}
+DipoleField DipoleField::tilted(const CoefficientSet& c, double a) { return {dipole_parameters(c), a}; }
 
 DipoleField DipoleField::axial(const CoefficientSet& c, double a) {
   if (c.degree < 1) throw Error("an axial dipole needs g10");

@@ -39,13 +39,12 @@ Geocentric ecef_to_geocentric(const Eigen::Vector3d& r) {
 
 Eigen::Vector3d geocentric_to_ecef(const Geocentric& p) {
   const double st = std::sin(p.colat_rad);
-  return {p.r_m * st * std::cos(p.lon_rad), p.r_m * st * std::sin(p.lon_rad),
-          p.r_m * std::cos(p.colat_rad)};
+  return {p.r_m * st * std::cos(p.lon_rad), p.r_m * st * std::sin(p.lon_rad), p.r_m * std::cos(p.colat_rad)};
 }
 
 MagneticElements elements_from_ned(double X, double Y, double Z) {
-  const double H = std::hypot(X, Y);    // eq. 2.16-2.17
-  const double F = std::hypot(H, Z);    // eq. 2.19
+  const double H = std::hypot(X, Y);                           // eq. 2.16-2.17
+  const double F = std::hypot(H, Z);                           // eq. 2.19
   return {X, Y, Z, H, F, std::atan2(Z, H), std::atan2(Y, X)};  // eq. 2.15, 2.18
 }
 

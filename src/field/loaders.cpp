@@ -164,16 +164,18 @@ ModelSpec read_igrf_table(std::istream& in, const std::string& source) {
       }
     }
     if (years.empty()) lr.fail("the header names no epoch");
-    if (have_sv && std::abs(sv_to - 5.0 - years.back()) > 50.0) lr.fail("secular-variation span does not follow the last epoch");
+    if (have_sv && std::abs(sv_to - 5.0 - years.back()) > 50.0)
+      lr.fail("secular-variation span does not follow the last epoch");
     break;
   }
   const std::size_t ncol = years.size() + (have_sv ? 1 : 0);
   RowTable rows;
   while (lr.next(tok)) {
-    if (tok[0] != "g" && tok[0] != "h") lr.fail("row must start with g or h, found '" + std::string(tok[0]) + "'");
+    if (tok[0] != "g" && tok[0] != "h")
+      lr.fail("row must start with g or h, found '" + std::string(tok[0]) + "'");
     if (tok.size() != ncol + 3) {
-      lr.fail("row has " + std::to_string(tok.size() - 3 < 1000 ? tok.size() - 3 : 0) + " values, the header names " +
-              std::to_string(ncol) + " columns");
+      lr.fail("row has " + std::to_string(tok.size() - 3 < 1000 ? tok.size() - 3 : 0) +
+              " values, the header names " + std::to_string(ncol) + " columns");
     }
     const int n = lr.integer(tok[1], "degree n");
     const int m = lr.integer(tok[2], "order m");
@@ -202,14 +204,16 @@ ModelSpec read_shc(std::istream& in, const std::string& source) {
   const int nmax = lr.integer(tok[1], "nmax");
   const int ntimes = lr.integer(tok[2], "ntimes");
   const int order = lr.integer(tok[3], "spline order");
-  if (nmin < 1 || nmax < nmin || nmax > 1000) lr.fail("degrees nmin..nmax must satisfy 1 <= nmin <= nmax <= 1000");
+  if (nmin < 1 || nmax < nmin || nmax > 1000)
+    lr.fail("degrees nmin..nmax must satisfy 1 <= nmin <= nmax <= 1000");
   if (ntimes < 1 || ntimes > 10000) lr.fail("ntimes must be 1..10000");
   if (order != 2 && !(order == 1 && ntimes == 1)) {
     lr.fail("spline order " + std::to_string(order) + " is not supported (only piecewise-linear, order 2)");
   }
   if (!lr.next(tok)) throw Error(source + ": missing the line of epochs");
   if (tok.size() != static_cast<std::size_t>(ntimes)) {
-    lr.fail("the line of epochs has " + std::to_string(tok.size()) + " values, ntimes is " + std::to_string(ntimes));
+    lr.fail("the line of epochs has " + std::to_string(tok.size()) + " values, ntimes is " +
+            std::to_string(ntimes));
   }
   std::vector<double> years;
   for (auto t : tok) {
@@ -230,7 +234,9 @@ ModelSpec read_shc(std::istream& in, const std::string& source) {
     rows.add(lr, m < 0, n, std::abs(m), std::move(v));
   }
   rows.check_complete(source, nmin);
-  if (rows.degree() != nmax) throw Error(source + ": rows stop at degree " + std::to_string(rows.degree()) + ", nmax is " + std::to_string(nmax));
+  if (rows.degree() != nmax)
+    throw Error(source + ": rows stop at degree " + std::to_string(rows.degree()) + ", nmax is " +
+                std::to_string(nmax));
   ModelSpec spec;
   spec.name = stem(source);
   spec.source = source;
@@ -255,7 +261,8 @@ ModelSpec read_cof(std::istream& in, const std::string& source) {
       ended = true;
       break;
     }
-    if (tok.size() != 6) lr.fail("row must be 'n m g h gdot hdot', found " + std::to_string(tok.size()) + " fields");
+    if (tok.size() != 6)
+      lr.fail("row must be 'n m g h gdot hdot', found " + std::to_string(tok.size()) + " fields");
     const int n = lr.integer(tok[0], "degree n");
     const int m = lr.integer(tok[1], "order m");
     const double g = lr.number(tok[2], "g");
@@ -263,10 +270,14 @@ ModelSpec read_cof(std::istream& in, const std::string& source) {
     const double gd = lr.number(tok[4], "gdot");
     const double hd = lr.number(tok[5], "hdot");
     rows.add(lr, false, n, m, {g, gd});
-    if (m > 0) rows.add(lr, true, n, m, {h, hd});
-    else if (h != 0.0 || hd != 0.0) lr.fail("h and hdot must be 0 for m = 0");
+    if (m > 0)
+      rows.add(lr, true, n, m, {h, hd});
+    else if (h != 0.0 || hd != 0.0)
+      lr.fail("h and hdot must be 0 for m = 0");
   }
-  if (!ended) throw Error(source + ":" + std::to_string(lr.line()) + ": file ends without the closing line of 9s (truncated?)");
+  if (!ended)
+    throw Error(source + ":" + std::to_string(lr.line()) +
+                ": file ends without the closing line of 9s (truncated?)");
   rows.check_complete(source);
   ModelSpec spec;
   spec.name = name;

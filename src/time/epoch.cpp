@@ -16,17 +16,30 @@ namespace {
 void check_dtf2d(int status, int year, int month, int day, int hour, int minute, double sec) {
   const char* what = nullptr;
   switch (status) {
-    case -1: what = "year"; break;
-    case -2: what = "month"; break;
-    case -3: what = "day"; break;
-    case -4: what = "hour"; break;
-    case -5: what = "minute"; break;
-    case -6: what = "seconds"; break;
-    default: return;
+    case -1:
+      what = "year";
+      break;
+    case -2:
+      what = "month";
+      break;
+    case -3:
+      what = "day";
+      break;
+    case -4:
+      what = "hour";
+      break;
+    case -5:
+      what = "minute";
+      break;
+    case -6:
+      what = "seconds";
+      break;
+    default:
+      return;
   }
   char buf[160];
-  std::snprintf(buf, sizeof buf, "invalid UTC date %04d-%02d-%02d %02d:%02d:%09.6f: bad %s", year,
-                month, day, hour, minute, sec, what);
+  std::snprintf(buf, sizeof buf, "invalid UTC date %04d-%02d-%02d %02d:%02d:%09.6f: bad %s", year, month, day,
+                hour, minute, sec, what);
   throw Error(buf);
 }
 
@@ -50,8 +63,8 @@ Epoch Epoch::from_utc(int year, int month, int day, int hour, int minute, double
   if (!std::isfinite(seconds)) throw Error("invalid UTC date: seconds is not finite");
   double d1 = 0.0;
   double d2 = 0.0;
-  check_dtf2d(eraDtf2d("UTC", year, month, day, hour, minute, seconds, &d1, &d2), year, month, day,
-              hour, minute, seconds);
+  check_dtf2d(eraDtf2d("UTC", year, month, day, hour, minute, seconds, &d1, &d2), year, month, day, hour,
+              minute, seconds);
   return {d1, d2};
 }
 
@@ -65,8 +78,7 @@ Epoch Epoch::parse(std::string_view iso) {
   double sec = 0.0;
   int used = 0;
   auto fail = [&]() -> Epoch {
-    throw Error("invalid UTC date '" + s +
-                "': expected YYYY-MM-DD or YYYY-MM-DDThh:mm[:ss[.sss]][Z]");
+    throw Error("invalid UTC date '" + s + "': expected YYYY-MM-DD or YYYY-MM-DDThh:mm[:ss[.sss]][Z]");
   };
   if (std::sscanf(s.c_str(), "%5d-%2d-%2d%n", &y, &mo, &d, &used) != 3 || used < 8) return fail();
   std::size_t pos = static_cast<std::size_t>(used);
@@ -141,8 +153,8 @@ std::string Epoch::iso() const {
     throw Error("epoch outside the calendar range");
   }
   char buf[48];
-  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", y, m, d, ihmsf[0], ihmsf[1],
-                ihmsf[2], ihmsf[3]);
+  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", y, m, d, ihmsf[0], ihmsf[1], ihmsf[2],
+                ihmsf[3]);
   return buf;
 }
 

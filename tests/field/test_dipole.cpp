@@ -57,8 +57,8 @@ TEST(Dipole, EciDirectionTurnsWithTheEarth) {
   EXPECT_LT((d.eci(r_eci, thg) - ecef_to_eci(d.ecef(eci_to_ecef(r_eci, thg)), thg)).norm(), 1e-20);
   const auto& p = d.parameters();
   const double am = thg + p.east_longitude_rad;
-  const Eigen::Vector3d m_eci(std::sin(p.coelevation_rad) * std::cos(am), std::sin(p.coelevation_rad) * std::sin(am),
-                              std::cos(p.coelevation_rad));
+  const Eigen::Vector3d m_eci(std::sin(p.coelevation_rad) * std::cos(am),
+                              std::sin(p.coelevation_rad) * std::sin(am), std::cos(p.coelevation_rad));
   const Eigen::Vector3d rh = r_eci.normalized();
   const Eigen::Vector3d want =
       std::pow(6371.2e3 / r_eci.norm(), 3) * p.H0_T * (3 * m_eci.dot(rh) * rh - m_eci);
@@ -93,7 +93,9 @@ namespace {
 TEST(Truncation, ThesisAccuracyClaims) {
   const FieldModel m = builtin_model("thesis-b1");
   const EvalOptions full{0, true};
-  auto trunc = [&](int n) { return [&m, n](const Eigen::Vector3d& r) { return m.ecef(2000.0, r, {n, true}); }; };
+  auto trunc = [&](int n) {
+    return [&m, n](const Eigen::Vector3d& r) { return m.ecef(2000.0, r, {n, true}); };
+  };
   auto ref = [&](const Eigen::Vector3d& r) { return m.ecef(2000.0, r, full); };
   const double re = m.reference_radius_m();
   const double deg = M_PI / 180.0;

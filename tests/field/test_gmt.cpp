@@ -66,7 +66,8 @@ TEST(GmtPeer, Igrf13On1000RandomPoints) {
     EXPECT_NEAR(e.X_T * 1e9, X, 0.1) << at;
     EXPECT_NEAR(e.Y_T * 1e9, Y, 0.1) << at;
     EXPECT_NEAR(e.Z_T * 1e9, Z, 0.1) << at;
-    worst = std::max({worst, std::abs(e.X_T * 1e9 - X), std::abs(e.Y_T * 1e9 - Y), std::abs(e.Z_T * 1e9 - Z)});
+    worst =
+        std::max({worst, std::abs(e.X_T * 1e9 - X), std::abs(e.Y_T * 1e9 - Y), std::abs(e.Z_T * 1e9 - Z)});
   }
   EXPECT_EQ(n, 1000u);
   std::cout << "[ measured ] GMT mgd77magref vs magadcs, 1000 points: max |d| = " << worst << " nT\n";

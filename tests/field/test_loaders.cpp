@@ -48,12 +48,15 @@ TEST(IgrfTable, ValidMinimalFile) {
 }
 
 TEST(IgrfTable, MalformedFilesAreErrors) {
-  expect_error("nonnum.txt", kIgrfHead + "g 1 0 -29619.4 abc 12\n" + kIgrfRows.substr(kIgrfRows.find('\n') + 1), 4,
+  expect_error("nonnum.txt",
+               kIgrfHead + "g 1 0 -29619.4 abc 12\n" + kIgrfRows.substr(kIgrfRows.find('\n') + 1), 4,
                "'abc' is not a finite number");
-  expect_error("trunc.txt", kIgrfHead + "g 1 0 -29619.4 -29554.63 12\ng 1 1 -1728.2\n", 5, "values, the header names 3");
+  expect_error("trunc.txt", kIgrfHead + "g 1 0 -29619.4 -29554.63 12\ng 1 1 -1728.2\n", 5,
+               "values, the header names 3");
   expect_error("missing.txt", kIgrfHead + "g 1 0 -29619.4 -29554.63 12\nh 1 1 5186.1 5077.99 -20\n", 0,
                "missing coefficient g n=1 m=1");
-  expect_error("dup.txt", kIgrfHead + kIgrfRows + "g 1 1 -1728.2 -1669.05 9\n", 7, "given twice (first on line 5)");
+  expect_error("dup.txt", kIgrfHead + kIgrfRows + "g 1 1 -1728.2 -1669.05 9\n", 7,
+               "given twice (first on line 5)");
   expect_error("badm.txt", kIgrfHead + kIgrfRows + "g 2 3 1 1 1\n", 7, "order m = 3");
   expect_error("h0.txt", kIgrfHead + kIgrfRows + "h 2 0 1 1 1\n", 7, "h coefficient with m = 0");
   expect_error("nohead.txt", "g 1 0 1 2 3\n", 1, "header line");
@@ -77,8 +80,10 @@ TEST(Shc, ValidMinimalFile) {
 }
 
 TEST(Shc, MalformedFilesAreErrors) {
-  expect_error("trunc.shc", kShc.substr(0, kShc.rfind("1 -1")) + "1 -1 5186.1\n", 6, "row has 1 values, ntimes is 2");
-  expect_error("nonnum.shc", kShc.substr(0, kShc.rfind("1 -1")) + "1 -1 5186.1 x\n", 6, "'x' is not a finite number");
+  expect_error("trunc.shc", kShc.substr(0, kShc.rfind("1 -1")) + "1 -1 5186.1\n", 6,
+               "row has 1 values, ntimes is 2");
+  expect_error("nonnum.shc", kShc.substr(0, kShc.rfind("1 -1")) + "1 -1 5186.1 x\n", 6,
+               "'x' is not a finite number");
   expect_error("missing.shc", kShc.substr(0, kShc.rfind("1 -1")), 0, "missing coefficient h n=1 m=1");
   expect_error("dup.shc", kShc + "1 1 -1728.2 -1669.05\n", 7, "given twice");
   expect_error("order.shc", "1 1 2 6 1\n2000 2005\n", 1, "spline order 6 is not supported");
@@ -101,13 +106,15 @@ TEST(Cof, ValidMinimalFile) {
 }
 
 TEST(Cof, MalformedFilesAreErrors) {
-  expect_error("trunc.cof", kCof.substr(0, kCof.find("9999")), 0, "without the closing line of 9s (truncated?)");
+  expect_error("trunc.cof", kCof.substr(0, kCof.find("9999")), 0,
+               "without the closing line of 9s (truncated?)");
   expect_error("short.cof", "2025.0 WMM-2025 x\n  1  0  -29351.8 0.0 12.0\n", 2, "found 5 fields");
-  expect_error("nonnum.cof", "2025.0 WMM-2025 x\n  1  0  -29351.8 0.0 1e 0.0\n", 2, "'1e' is not a finite number");
+  expect_error("nonnum.cof", "2025.0 WMM-2025 x\n  1  0  -29351.8 0.0 1e 0.0\n", 2,
+               "'1e' is not a finite number");
   expect_error("missing.cof", "2025.0 WMM-2025 x\n  1  0  -29351.8 0.0 12.0 0.0\n9999999999\n", 0,
                "missing coefficient g n=1 m=1");
-  expect_error("dup.cof", "2025.0 WMM-2025 x\n  1  0  -29351.8 0.0 12.0 0.0\n  1  0  -29351.8 0.0 12.0 0.0\n", 3,
-               "given twice");
+  expect_error("dup.cof", "2025.0 WMM-2025 x\n  1  0  -29351.8 0.0 12.0 0.0\n  1  0  -29351.8 0.0 12.0 0.0\n",
+               3, "given twice");
   expect_error("h0.cof", "2025.0 WMM-2025 x\n  1  0  -29351.8 5.0 12.0 0.0\n", 2, "h and hdot must be 0");
 }
 

@@ -118,12 +118,14 @@ void expect_matches_reference(const FieldModel& m, double year, int seed) {
   for (const auto& r : test_points(40, static_cast<std::uint64_t>(seed))) {
     const Eigen::Vector3d want = ref.field(r);
     const Eigen::Vector3d got = m.ecef(year, r, {0, true}) * 1e9;  // points reach 9400 km
-    EXPECT_LT((got - want).norm(), 2e-6) << m.name() << " at " << r.transpose() << ": got " << got.transpose()
-                                         << " want " << want.transpose();
+    EXPECT_LT((got - want).norm(), 2e-6)
+        << m.name() << " at " << r.transpose() << ": got " << got.transpose() << " want " << want.transpose();
   }
 }
 
-TEST(IndependentPolynomialReference, Wmm2025) { expect_matches_reference(builtin_model("wmm-2025"), 2026.5, 1); }
+TEST(IndependentPolynomialReference, Wmm2025) {
+  expect_matches_reference(builtin_model("wmm-2025"), 2026.5, 1);
+}
 
 TEST(IndependentPolynomialReference, ThesisTable) {
   expect_matches_reference(builtin_model("thesis-b1"), 1999.57, 2);
@@ -313,7 +315,8 @@ TEST(ThesisTable, TranscriptionMatchesOfficialTable) {
   for (const auto& e : th.epochs) {
     if (e.year > 1990.0) continue;
     const CoefficientSet* o = nullptr;
-    for (const auto& oe : off.epochs) if (oe.year == e.year) o = &oe;
+    for (const auto& oe : off.epochs)
+      if (oe.year == e.year) o = &oe;
     ASSERT_NE(o, nullptr) << e.year;
     for (int n = 1; n <= 10; ++n) {
       for (int m = 0; m <= n; ++m) {

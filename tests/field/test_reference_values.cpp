@@ -22,7 +22,9 @@ std::vector<std::vector<double>> read_rows(const std::string& path, char sep = '
   std::string line;
   while (std::getline(f, line)) {
     if (line.empty() || line[0] == '#') continue;
-    if (sep != ' ') for (auto& c : line) if (c == sep) c = ' ';
+    if (sep != ' ')
+      for (auto& c : line)
+        if (c == sep) c = ' ';
     std::istringstream in(line);
     std::vector<double> v;
     double x = 0;
@@ -61,8 +63,12 @@ void check_pyigrf(const char* coeffs, const char* values) {
   }
 }
 
-TEST(IgrfReference, Igrf14IagaTestValues) { check_pyigrf("igrf14coeffs.txt", "igrf14_pyIGRF_testvalues.txt"); }
-TEST(IgrfReference, Igrf13IagaTestValues) { check_pyigrf("igrf13coeffs.txt", "igrf13_pyIGRF_testvalues.txt"); }
+TEST(IgrfReference, Igrf14IagaTestValues) {
+  check_pyigrf("igrf14coeffs.txt", "igrf14_pyIGRF_testvalues.txt");
+}
+TEST(IgrfReference, Igrf13IagaTestValues) {
+  check_pyigrf("igrf13coeffs.txt", "igrf13_pyIGRF_testvalues.txt");
+}
 
 // 2000 random points made with the official Fortran igrf13syn/igrf14syn (JuliaSpace tables,
 // see shared/data/igrf/SOURCES.md), printed to 1e-5 nT but carrying ~0.01-0.02 nT of noise of
@@ -88,8 +94,8 @@ void check_fortran_table(const char* coeffs, const char* table, const char* geod
     // with r from the geocentric table (SOURCES.md).
     const auto& g = grows[i];
     const double h_km = r[1] - 6378.137;
-    const MagneticElements e =
-        m.geodetic(g[0], {(90.0 - g[2]) * kDeg, g[3] * kDeg, h_km * 1e3}, {0, true}, Ellipsoid::igrf_fortran());
+    const MagneticElements e = m.geodetic(g[0], {(90.0 - g[2]) * kDeg, g[3] * kDeg, h_km * 1e3}, {0, true},
+                                          Ellipsoid::igrf_fortran());
     worst_geodetic = std::max({worst_geodetic, std::abs(e.X_T * 1e9 - g[4]), std::abs(e.Y_T * 1e9 - g[5]),
                                std::abs(e.Z_T * 1e9 - g[6])});
   }
@@ -143,7 +149,8 @@ TEST(WmmReference, Wmm2025TestValues) {
     if (r.size() < 11 || r[0] < 2025.0) continue;  // rows before 2025 are for WMM-2015/2020
     ++n;
     const MagneticElements e = m.geodetic(r[0], {r[2] * kDeg, r[3] * kDeg, r[1] * 1e3});
-    const std::string at = "at " + std::to_string(r[0]) + " " + std::to_string(r[2]) + " " + std::to_string(r[3]);
+    const std::string at =
+        "at " + std::to_string(r[0]) + " " + std::to_string(r[2]) + " " + std::to_string(r[3]);
     EXPECT_NEAR(e.X_T * 1e9, r[4], 1e-3) << at;
     EXPECT_NEAR(e.Y_T * 1e9, r[5], 1e-6) << at;
     EXPECT_NEAR(e.Z_T * 1e9, r[6], 3e-6) << at;

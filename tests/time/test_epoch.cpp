@@ -54,7 +54,8 @@ TEST(DecimalYear, LeapYearsCounted) {
   EXPECT_DOUBLE_EQ(Epoch::from_utc(2001, 1, 1).decimal_year(), 2001.0);
   EXPECT_NEAR(Epoch::from_utc(2000, 7, 2).decimal_year(), 2000.0 + 183.0 / 366.0, 1e-12);
   EXPECT_NEAR(Epoch::from_utc(1999, 7, 2, 12).decimal_year(), 1999.0 + 182.5 / 365.0, 1e-12);
-  EXPECT_NEAR(Epoch::from_utc(1900, 12, 31, 12).decimal_year(), 1900.0 + 364.5 / 365.0, 1e-12);  // 1900 not leap
+  EXPECT_NEAR(Epoch::from_utc(1900, 12, 31, 12).decimal_year(), 1900.0 + 364.5 / 365.0,
+              1e-12);  // 1900 not leap
   EXPECT_NEAR(Epoch::from_utc(2000, 12, 31, 12).decimal_year(), 2000.0 + 365.5 / 366.0, 1e-12);  // 2000 leap
   EXPECT_EQ(days_in_year(1900), 365);
   EXPECT_EQ(days_in_year(2000), 366);

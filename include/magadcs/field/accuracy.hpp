@@ -18,7 +18,7 @@ struct ShellError {
 // Compares approx(r) with reference(r) [T, ECEF] on `points` points spread evenly over the
 // sphere of radius r_m (a Fibonacci lattice).
 ShellError shell_error(const std::function<Eigen::Vector3d(const Eigen::Vector3d&)>& approx,
-                       const std::function<Eigen::Vector3d(const Eigen::Vector3d&)>& reference,
-                       double r_m, int points = 20000);
+                       const std::function<Eigen::Vector3d(const Eigen::Vector3d&)>& reference, double r_m,
+                       int points = 20000);
 
 }  // namespace magadcs::field

@@ -18,10 +18,10 @@
 namespace magadcs::field {
 
 struct DipoleParameters {
-  double H0_T;                  // dipole strength at the reference radius (eq. 2.40)
-  double coelevation_rad;       // theta'_m of m (eq. 2.41), 0..pi
-  double east_longitude_rad;    // phi'_m of m (eq. 2.42), -pi..pi
-  Eigen::Vector3d m_hat_ecef;   // unit dipole direction (g11, h11, g10) / H0
+  double H0_T;                 // dipole strength at the reference radius (eq. 2.40)
+  double coelevation_rad;      // theta'_m of m (eq. 2.41), 0..pi
+  double east_longitude_rad;   // phi'_m of m (eq. 2.42), -pi..pi
+  Eigen::Vector3d m_hat_ecef;  // unit dipole direction (g11, h11, g10) / H0
   // Where the dipole axis meets the sphere in the northern hemisphere (the geomagnetic north
   // pole, geocentric latitude and east longitude 0..2pi).
   double north_pole_lat_rad;

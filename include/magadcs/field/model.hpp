@@ -70,25 +70,23 @@ class FieldModel {
   [[nodiscard]] CoefficientSet coefficients_at(double year, const EvalOptions& opt = {}) const;
 
   // Geocentric spherical position -> local spherical components [T] (eq. 2.30).
-  [[nodiscard]] SphericalField spherical(double year, const Geocentric& p,
-                                         const EvalOptions& opt = {}) const;
+  [[nodiscard]] SphericalField spherical(double year, const Geocentric& p, const EvalOptions& opt = {}) const;
   // ECEF position [m] -> field in ECEF components [T] (eq. 2.25-2.27 with alpha = phi).
   [[nodiscard]] Eigen::Vector3d ecef(double year, const Eigen::Vector3d& r_ecef_m,
                                      const EvalOptions& opt = {}) const;
   [[nodiscard]] FieldAndRate ecef_with_rate(double year, const Eigen::Vector3d& r_ecef_m,
                                             const EvalOptions& opt = {}) const;
   // ECI position [m] -> field in ECI components [T], given the Earth rotation angle.
-  [[nodiscard]] Eigen::Vector3d eci(double year, const Eigen::Vector3d& r_eci_m,
-                                    double theta_g_rad, const EvalOptions& opt = {}) const;
+  [[nodiscard]] Eigen::Vector3d eci(double year, const Eigen::Vector3d& r_eci_m, double theta_g_rad,
+                                    const EvalOptions& opt = {}) const;
   // Geodetic position -> north/east/down and H F I D (eq. 2.13-2.23).
-  [[nodiscard]] MagneticElements geodetic(double year, const Geodetic& p,
-                                          const EvalOptions& opt = {},
+  [[nodiscard]] MagneticElements geodetic(double year, const Geodetic& p, const EvalOptions& opt = {},
                                           const Ellipsoid& e = Ellipsoid::wgs84()) const;
 
   // Many points at one time, vectorised across points. r and B must have equal sizes.
   // Throws Error naming the index of the first invalid point before writing any output.
-  void ecef_batch(double year, std::span<const Eigen::Vector3d> r_ecef_m,
-                  std::span<Eigen::Vector3d> B_ecef_T, const EvalOptions& opt = {}) const;
+  void ecef_batch(double year, std::span<const Eigen::Vector3d> r_ecef_m, std::span<Eigen::Vector3d> B_ecef_T,
+                  const EvalOptions& opt = {}) const;
 
   // Coefficients of one time segment packed for synthesis: for each order m, for n = m..N,
   // the record {g, h, dg/dt, dh/dt} [T, T/yr] valid from t0 (internal).

@@ -22,8 +22,7 @@ class Epoch {
 
   // Gregorian calendar date and time of day in UTC. seconds may reach 60.x on a leap-second
   // day. Throws Error naming the offending field when the date does not exist.
-  static Epoch from_utc(int year, int month, int day, int hour = 0, int minute = 0,
-                        double seconds = 0.0);
+  static Epoch from_utc(int year, int month, int day, int hour = 0, int minute = 0, double seconds = 0.0);
   // ISO 8601 UTC: "2025-03-01", "2025-03-01T12:30:00", "2025-03-01 12:30:00.5", optional "Z".
   static Epoch parse(std::string_view iso);
   // A decimal year as defined above; throws Error for non-finite values or years outside
