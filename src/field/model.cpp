@@ -14,6 +14,21 @@
 // which has no division by sin(theta) and holds at the poles. cos(m phi), sin(m phi) come from
 // the angle-addition recurrence, so a point costs one sqrt and two divisions, no trigonometry.
 // Time enters as g = g0 + tau dg/dt inside the sum (tau = year - segment start).
+//
+// Three kernels evaluate these sums. All carry the radial power inside the recursion,
+// q~_n = rho^(n+2) Q_n and d~_n = rho^(n+2) Q'_n, so that
+//   q~_n = (a rho t) q~_(n-1) - (b rho^2) q~_(n-2)
+//   d~_n = (a rho t) d~_(n-1) + (a rho) q~_(n-1) - (b rho^2) d~_(n-2)
+// and each step's critical path is a single fused multiply-add per chain (the products with
+// a and b, and a rho q~, do not depend on the previous step). A degree-13 point is about 2000
+// floating-point operations in 14 orders whose recursions are independent, so the speed is set
+// by throughput once the chains are short and independent work is in flight:
+//  - synthesize_lanes (single points, full degree): the orders m in lanes of kW, a group of
+//    kW orders stepping through n = m + k together; a degree-13 point is 14 + 6 steps of
+//    8-lane vectors instead of 105 scalar steps. It reads a lane-major copy of the tables.
+//  - synthesize_block (ecef_batch): kW points in lanes, the orders in turn, coefficients for
+//    the call's time computed once per call.
+//  - synthesize (scalar): truncated degrees (EvalOptions::degree below the model's).
 #include "magadcs/field/model.hpp"
 
 #include <algorithm>
@@ -48,9 +63,11 @@ struct Point {
   double sp;   // sin(phi)
 };
 
+// Plain square roots rather than std::hypot (several times slower in glibc): callers have
+// checked that |r| (Eigen's norm(), the same sum of squares) is finite and above the core radius.
 inline Point point_from_ecef(const Eigen::Vector3d& r, double a) {
-  const double rxy = std::hypot(r.x(), r.y());
-  const double rr = std::hypot(rxy, r.z());
+  const double rxy = std::sqrt(r.x() * r.x() + r.y() * r.y());
+  const double rr = std::sqrt(rxy * rxy + r.z() * r.z());
   Point p{a / rr, r.z() / rr, rxy / rr, 1.0, 0.0};
   if (rxy > 0.0) {
     p.cp = r.x() / rxy;
@@ -68,7 +85,15 @@ struct Tables {
   const double* rec;  // a_nm, b_nm per record
   const double* cmm;
   const int* off;
+  int degree;   // N, the model's
+  int records;  // order-major records; the lane-major tables follow them
 };
+
+Tables make_tables(const std::vector<double>& rec, const std::vector<double>& cmm,
+                   const std::vector<int>& off) {
+  const int N = static_cast<int>(off.size()) - 1;
+  return {rec.data(), cmm.data(), off.data(), N, off.back() + 1};
+}
 
 // One point. out = (B_r, B_theta, B_phi); with kRate also their time derivatives per year.
 template <bool kRate>
@@ -149,19 +174,185 @@ void synthesize(const Tables& tb, const double* c, double tau, int nd, const Poi
   }
 }
 
-// kW points at once: the same recursion with every scalar widened to a lane array, so that
-// the compiler vectorises across points.
+// Width of the vector kernels: 8 doubles, one AVX-512 register (two AVX2 registers elsewhere).
 constexpr int kW = 8;
+static_assert(kW >= 2 && (kW & (kW - 1)) == 0, "synthesize_lanes builds its lanes by doubling");
 
-void synthesize_block(const Tables& tb, const double* c, double tau, int nd, const Point* P,
-                      double out[3][kW]) {
-  double rho[kW], t[kW], u[kW], cp[kW], sp[kW];
+// ((v0 + v4) + (v2 + v6)) + ((v1 + v5) + (v3 + v7)): a tree, so the compiler may keep it in
+// vector registers.
+inline double lane_sum(const double v[kW]) {
+  return ((v[0] + v[4]) + (v[2] + v[6])) + ((v[1] + v[5]) + (v[3] + v[7]));
+}
+
+// Lane-major tables of the single-point kernel, stored after the order-major records (rec_
+// after its 2 x records doubles, each segment's c after its 4 x records). The orders are taken
+// in groups of kW lanes, m = m0 + i; group m0 has rows k = n - m = 0..N-m0, and holds
+//   rec: per row, a[kW] then b[kW]; in row 0, Q_m^m in place of a and 0 for b
+//   c:   per row, g[kW], h[kW], dg/dt[kW], dh/dt[kW]
+// with zeros where n > N or m > N, which keeps the padded lanes at exactly zero.
+int lane_rows(int N) {
+  int rows = 0;
+  for (int m0 = 0; m0 <= N; m0 += kW) rows += N - m0 + 1;
+  return rows;
+}
+
+// One point at the model's full degree N, the orders in lanes (see lane_rows for the tables).
+// Same results as synthesize to rounding; out and dout as there.
+template <bool kRate>
+void synthesize_lanes(const double* rec, const double* c, double tau, int N, const Point& P,
+                      double out[3], double dout[3]) {
+  const double rho = P.rho, t = P.t, u = P.u;
+  const double rt = rho * t, rho2 = rho * rho;
+  double br[kW] = {}, bt[kW] = {}, bp[kW] = {};
+  double dbr[kW] = {}, dbt[kW] = {}, dbp[kW] = {};
+  // Per-order factors of the lanes, m = m0 + i: cos(m phi), sin(m phi), u^m, m u^(m-1),
+  // rho^(m+2) and n + 1 = m + 1 for row 0. For m0 = 0 by doubling (0..1, 2..3, 4..7), then each
+  // group is the previous one times the factors of 8 orders.
+  double cm[kW], sm[kW], um[kW], um1[kW], rm[kW], md[kW];
+  double c8, s8, u7, u8, r8;
+  {
+    cm[0] = 1.0;
+    sm[0] = 0.0;
+    cm[1] = P.cp;
+    sm[1] = P.sp;
+    um[0] = 1.0;
+    um[1] = u;
+    rm[0] = rho2;
+    rm[1] = rho2 * rho;
+    double cw = P.cp, sw = P.sp, uw = u, rw = rho;  // the factors of w = 1, 2, 4 orders
+    for (int w = 1; w < kW; w *= 2) {
+      const double cn = cw * cw - sw * sw;
+      sw = 2.0 * cw * sw;
+      cw = cn;
+      uw *= uw;
+      rw *= rw;
+      if (2 * w == kW) break;
+      for (int i = 0; i < 2 * w; ++i) {
+        cm[2 * w + i] = cm[i] * cw - sm[i] * sw;
+        sm[2 * w + i] = sm[i] * cw + cm[i] * sw;
+        um[2 * w + i] = um[i] * uw;
+        rm[2 * w + i] = rm[i] * rw;
+      }
+    }
+    c8 = cw;
+    s8 = sw;
+    u7 = um[kW - 1];
+    u8 = uw;
+    r8 = rw;
+    um1[0] = 0.0;  // multiplied by m = 0
+    for (int i = 1; i < kW; ++i) um1[i] = um[i - 1];
+    for (int i = 0; i < kW; ++i) md[i] = i;
+  }
+  for (int m0 = 0; m0 <= N; m0 += kW) {
+    const int rows = N - m0 + 1;
+    if (m0 > 0) {
+#pragma omp simd
+      for (int i = 0; i < kW; ++i) {
+        const double cn = cm[i] * c8 - sm[i] * s8;
+        sm[i] = sm[i] * c8 + cm[i] * s8;
+        cm[i] = cn;
+        um1[i] = um[i] * u7;  // u^(m-1) = u^(m-8) u^7
+        um[i] *= u8;
+        rm[i] *= r8;
+        md[i] += kW;
+      }
+    }
+    double q[kW], n1[kW], mu1[kW];
+#pragma omp simd
+    for (int i = 0; i < kW; ++i) {
+      q[i] = rm[i] * rec[i];  // rho^(m+2) Q_m^m
+      n1[i] = md[i] + 1.0;
+      mu1[i] = md[i] * um1[i];
+    }
+    double q1[kW] = {}, d[kW] = {}, d1[kW] = {};
+    double sg[kW] = {}, sh[kW] = {}, rg[kW] = {}, rh[kW] = {}, dg[kW] = {}, dh[kW] = {};
+    double tsg[kW] = {}, tsh[kW] = {}, trg[kW] = {}, trh[kW] = {}, tdg[kW] = {}, tdh[kW] = {};
+    for (int k = 0;;) {
+      const double* cc = c + 4 * kW * k;
+#pragma omp simd
+      for (int i = 0; i < kW; ++i) {
+        const double g = cc[i] + tau * cc[2 * kW + i];
+        const double h = cc[kW + i] + tau * cc[3 * kW + i];
+        const double wr = n1[i] * q[i];
+        sg[i] += g * q[i];
+        sh[i] += h * q[i];
+        rg[i] += g * wr;
+        rh[i] += h * wr;
+        dg[i] += g * d[i];
+        dh[i] += h * d[i];
+        if constexpr (kRate) {
+          const double gt = cc[2 * kW + i];
+          const double ht = cc[3 * kW + i];
+          tsg[i] += gt * q[i];
+          tsh[i] += ht * q[i];
+          trg[i] += gt * wr;
+          trh[i] += ht * wr;
+          tdg[i] += gt * d[i];
+          tdh[i] += ht * d[i];
+        }
+      }
+      if (++k == rows) break;
+      const double* ab = rec + 2 * kW * k;
+#pragma omp simd
+      for (int i = 0; i < kW; ++i) {
+        const double art = ab[i] * rt;
+        const double ar = ab[i] * rho;
+        const double br2 = ab[kW + i] * rho2;
+        const double qn = art * q[i] - br2 * q1[i];
+        const double dn = art * d[i] + (ar * q[i] - br2 * d1[i]);
+        q1[i] = q[i];
+        d1[i] = d[i];
+        q[i] = qn;
+        d[i] = dn;
+        n1[i] += 1.0;
+      }
+    }
+#pragma omp simd
+    for (int i = 0; i < kW; ++i) {
+      const double uu = um[i] * u;
+      br[i] += um[i] * (cm[i] * rg[i] + sm[i] * rh[i]);
+      bt[i] -= mu1[i] * t * (cm[i] * sg[i] + sm[i] * sh[i]) - uu * (cm[i] * dg[i] + sm[i] * dh[i]);
+      bp[i] += mu1[i] * (sm[i] * sg[i] - cm[i] * sh[i]);
+      if constexpr (kRate) {
+        dbr[i] += um[i] * (cm[i] * trg[i] + sm[i] * trh[i]);
+        dbt[i] -= mu1[i] * t * (cm[i] * tsg[i] + sm[i] * tsh[i]) - uu * (cm[i] * tdg[i] + sm[i] * tdh[i]);
+        dbp[i] += mu1[i] * (sm[i] * tsg[i] - cm[i] * tsh[i]);
+      }
+    }
+    rec += 2 * kW * rows;
+    c += 4 * kW * rows;
+  }
+  out[0] = lane_sum(br);
+  out[1] = lane_sum(bt);
+  out[2] = lane_sum(bp);
+  if constexpr (kRate) {
+    dout[0] = lane_sum(dbr);
+    dout[1] = lane_sum(dbt);
+    dout[2] = lane_sum(dbp);
+  }
+}
+
+// kW points at once, the points in lanes and the orders in turn. e holds, per order-major
+// record, {g, h, (n+1) g, (n+1) h} at the call's time; rec the order-major a_nm, b_nm. Takes
+// ECEF positions x, y, z and the reference radius; returns the field in ECEF components.
+void synthesize_block(const Tables& tb, const double* e, int nd, double a_ref, const double x[kW],
+                      const double y[kW], const double z[kW], double out[3][kW]) {
+  double rho[kW], t[kW], u[kW], cp[kW], sp[kW], rt[kW], rho2[kW];
+  // As point_from_ecef. The square roots apart: with errno semantics std::sqrt keeps a loop scalar.
+  double rxy[kW], r[kW];
   for (int i = 0; i < kW; ++i) {
-    rho[i] = P[i].rho;
-    t[i] = P[i].t;
-    u[i] = P[i].u;
-    cp[i] = P[i].cp;
-    sp[i] = P[i].sp;
+    rxy[i] = std::sqrt(x[i] * x[i] + y[i] * y[i]);
+    r[i] = std::sqrt(rxy[i] * rxy[i] + z[i] * z[i]);
+  }
+#pragma omp simd
+  for (int i = 0; i < kW; ++i) {
+    rho[i] = a_ref / r[i];
+    t[i] = z[i] / r[i];
+    u[i] = rxy[i] / r[i];
+    cp[i] = rxy[i] > 0.0 ? x[i] / rxy[i] : 1.0;
+    sp[i] = rxy[i] > 0.0 ? y[i] / rxy[i] : 0.0;
+    rt[i] = rho[i] * t[i];
+    rho2[i] = rho[i] * rho[i];
   }
   double br[kW] = {}, bt[kW] = {}, bp[kW] = {};
   double cm[kW], sm[kW], um[kW], um1[kW], rm[kW];
@@ -170,35 +361,31 @@ void synthesize_block(const Tables& tb, const double* c, double tau, int nd, con
     sm[i] = 0.0;
     um[i] = 1.0;
     um1[i] = 0.0;
-    rm[i] = rho[i] * rho[i];
+    rm[i] = rho2[i];
   }
   for (int m = 0; m <= nd; ++m) {
     const int k0 = tb.off[m];
     const double* rec = tb.rec + 2 * k0;
-    const double* cc = c + 4 * k0;
-    double q[kW], dq[kW], q1[kW], dq1[kW], pw[kW];
+    const double* ee = e + 4 * k0;
+    const double qmm = tb.cmm[m];
+    double q[kW], q1[kW], d[kW], d1[kW];
     double sg[kW] = {}, sh[kW] = {}, rg[kW] = {}, rh[kW] = {}, dg[kW] = {}, dh[kW] = {};
     for (int i = 0; i < kW; ++i) {
-      q[i] = tb.cmm[m];
-      dq[i] = 0.0;
+      q[i] = qmm * rm[i];
       q1[i] = 0.0;
-      dq1[i] = 0.0;
-      pw[i] = rm[i];
+      d[i] = 0.0;
+      d1[i] = 0.0;
     }
     for (int n = m, k = 0;;) {
-      const double g = cc[4 * k] + tau * cc[4 * k + 2];
-      const double h = cc[4 * k + 1] + tau * cc[4 * k + 3];
-      const double n1 = n + 1;
+      const double g = ee[4 * k], h = ee[4 * k + 1], gr = ee[4 * k + 2], hr = ee[4 * k + 3];
 #pragma omp simd
       for (int i = 0; i < kW; ++i) {
-        const double wq = pw[i] * q[i];
-        const double wd = pw[i] * dq[i];
-        sg[i] += g * wq;
-        sh[i] += h * wq;
-        rg[i] += (n1 * g) * wq;
-        rh[i] += (n1 * h) * wq;
-        dg[i] += g * wd;
-        dh[i] += h * wd;
+        sg[i] += g * q[i];
+        sh[i] += h * q[i];
+        rg[i] += gr * q[i];
+        rh[i] += hr * q[i];
+        dg[i] += g * d[i];
+        dh[i] += h * d[i];
       }
       if (++n > nd) break;
       ++k;
@@ -206,13 +393,15 @@ void synthesize_block(const Tables& tb, const double* c, double tau, int nd, con
       const double b = rec[2 * k + 1];
 #pragma omp simd
       for (int i = 0; i < kW; ++i) {
-        const double qn = a * t[i] * q[i] - b * q1[i];
-        const double dqn = a * (q[i] + t[i] * dq[i]) - b * dq1[i];
+        const double art = a * rt[i];
+        const double ar = a * rho[i];
+        const double br2 = b * rho2[i];
+        const double qn = art * q[i] - br2 * q1[i];
+        const double dn = art * d[i] + (ar * q[i] - br2 * d1[i]);
         q1[i] = q[i];
-        dq1[i] = dq[i];
+        d1[i] = d[i];
         q[i] = qn;
-        dq[i] = dqn;
-        pw[i] *= rho[i];
+        d[i] = dn;
       }
     }
     const double md = m;
@@ -231,10 +420,23 @@ void synthesize_block(const Tables& tb, const double* c, double tau, int nd, con
       rm[i] *= rho[i];
     }
   }
-  for (int i = 0; i < kW; ++i) {
-    out[0][i] = br[i];
-    out[1][i] = bt[i];
-    out[2][i] = bp[i];
+#pragma omp simd
+  for (int i = 0; i < kW; ++i) {  // as spherical_to_ecef
+    const double bh = br[i] * u[i] + bt[i] * t[i];
+    out[0][i] = bh * cp[i] - bp[i] * sp[i];
+    out[1][i] = bh * sp[i] + bp[i] * cp[i];
+    out[2][i] = br[i] * t[i] - bt[i] * u[i];
+  }
+}
+
+// One point: the lane kernel at full degree, the scalar one for truncations.
+template <bool kRate>
+void synthesize_point(const Tables& tb, const double* c, double tau, int nd, const Point& P,
+                      double out[3], double dout[3]) {
+  if (nd == tb.degree) {
+    synthesize_lanes<kRate>(tb.rec + 2 * tb.records, c + 4 * tb.records, tau, nd, P, out, dout);
+  } else {
+    synthesize<kRate>(tb, c, tau, nd, P, out, dout);
   }
 }
 
@@ -347,6 +549,30 @@ FieldModel::FieldModel(ModelSpec spec) : spec_(std::move(spec)) {
   } else {
     pack(spec_.epochs.back(), nullptr, 0.0);
   }
+
+  // The lane-major copies for synthesize_lanes (see lane_rows), after the order-major tables.
+  const auto records = static_cast<std::size_t>(k);
+  const auto rows = static_cast<std::size_t>(lane_rows(N));
+  rec_.resize(2 * records + 2 * kW * rows, 0.0);
+  for (Segment& s : segments_) s.c.resize(4 * records + 4 * kW * rows, 0.0);
+  std::size_t row = 0;
+  for (int m0 = 0; m0 <= N; m0 += kW) {
+    for (int kk = 0; kk <= N - m0; ++kk, ++row) {
+      for (int i = 0; i < kW; ++i) {
+        const int m = m0 + i;
+        if (m + kk > N) continue;  // stays zero
+        const auto lane = static_cast<std::size_t>(i);
+        const auto r = static_cast<std::size_t>(offset_[static_cast<std::size_t>(m)] + kk);
+        double* ab = rec_.data() + 2 * records + 2 * kW * row;
+        ab[lane] = kk == 0 ? cmm_[static_cast<std::size_t>(m)] : rec_[2 * r];
+        ab[kW + lane] = kk == 0 ? 0.0 : rec_[2 * r + 1];
+        for (Segment& s : segments_) {
+          double* cc = s.c.data() + 4 * records + 4 * kW * row;
+          for (std::size_t f = 0; f < 4; ++f) cc[f * kW + lane] = s.c[4 * r + f];
+        }
+      }
+    }
+  }
 }
 
 bool FieldModel::covers_year(double year) const {
@@ -428,7 +654,7 @@ SphericalField FieldModel::spherical(double year, const Geocentric& p, const Eva
   const Point P{spec_.reference_radius_m / p.r_m, std::cos(p.colat_rad), std::sin(p.colat_rad),
                 std::cos(p.lon_rad), std::sin(p.lon_rad)};
   double b[3];
-  synthesize<false>({rec_.data(), cmm_.data(), offset_.data()}, s.c.data(), tau, nd, P, b, nullptr);
+  synthesize_point<false>(make_tables(rec_, cmm_, offset_), s.c.data(), tau, nd, P, b, nullptr);
   return {b[0], b[1], b[2]};
 }
 
@@ -440,7 +666,7 @@ Eigen::Vector3d FieldModel::ecef(double year, const Eigen::Vector3d& r_ecef_m,
   const int nd = degree_for(opt);
   const Point P = point_from_ecef(r_ecef_m, spec_.reference_radius_m);
   double b[3];
-  synthesize<false>({rec_.data(), cmm_.data(), offset_.data()}, s.c.data(), tau, nd, P, b, nullptr);
+  synthesize_point<false>(make_tables(rec_, cmm_, offset_), s.c.data(), tau, nd, P, b, nullptr);
   return spherical_to_ecef(b, P);
 }
 
@@ -453,7 +679,7 @@ FieldAndRate FieldModel::ecef_with_rate(double year, const Eigen::Vector3d& r_ec
   const Point P = point_from_ecef(r_ecef_m, spec_.reference_radius_m);
   double b[3];
   double db[3];
-  synthesize<true>({rec_.data(), cmm_.data(), offset_.data()}, s.c.data(), tau, nd, P, b, db);
+  synthesize_point<true>(make_tables(rec_, cmm_, offset_), s.c.data(), tau, nd, P, b, db);
   return {spherical_to_ecef(b, P), spherical_to_ecef(db, P) / kSecondsPerModelYear};
 }
 
@@ -472,7 +698,7 @@ MagneticElements FieldModel::geodetic(double year, const Geodetic& p, const Eval
   const int nd = degree_for(opt);
   const Point P = point_from_ecef(r, spec_.reference_radius_m);
   double b[3];
-  synthesize<false>({rec_.data(), cmm_.data(), offset_.data()}, s.c.data(), tau, nd, P, b, nullptr);
+  synthesize_point<false>(make_tables(rec_, cmm_, offset_), s.c.data(), tau, nd, P, b, nullptr);
   // epsilon = lambda - delta (eq. 2.23), delta the geocentric latitude: cos(delta) = u, sin = t.
   const double cl = std::cos(p.lat_rad);
   const double sl = std::sin(p.lat_rad);
@@ -493,27 +719,45 @@ void FieldModel::ecef_batch(double year, std::span<const Eigen::Vector3d> r_ecef
   double tau = 0.0;
   const Segment& s = segment_for(year, opt, tau);
   const int nd = degree_for(opt);
-  for (std::size_t i = 0; i < r_ecef_m.size(); ++i) {
+  const std::size_t n = r_ecef_m.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = r_ecef_m[i].norm();
+    if (std::isfinite(r) && r >= kCoreRadius_m && (opt.extrapolate || r <= spec_.max_radius_m)) {
+      continue;  // what check_radius accepts
+    }
     try {
-      check_radius(r_ecef_m[i].norm(), opt);
+      check_radius(r, opt);
     } catch (const Error& e) {
       throw Error("point " + std::to_string(i) + ": " + e.what());
     }
   }
-  const Tables tb{rec_.data(), cmm_.data(), offset_.data()};
-  Point P[kW];
+  if (n == 0) return;
+  const Tables tb = make_tables(rec_, cmm_, offset_);
+  // The coefficients at this time, once for the whole batch: {g, h, (n+1) g, (n+1) h}.
+  std::vector<double> e(static_cast<std::size_t>(4 * tb.records));
+  for (int m = 0; m <= nd; ++m) {
+    for (int deg = m; deg <= nd; ++deg) {
+      const auto r = static_cast<std::size_t>(4 * (offset_[static_cast<std::size_t>(m)] + deg - m));
+      const double g = s.c[r] + tau * s.c[r + 2];
+      const double h = s.c[r + 1] + tau * s.c[r + 3];
+      e[r] = g;
+      e[r + 1] = h;
+      e[r + 2] = (deg + 1) * g;
+      e[r + 3] = (deg + 1) * h;
+    }
+  }
+  double x[kW], y[kW], z[kW];
   double out[3][kW];
-  const std::size_t n = r_ecef_m.size();
   for (std::size_t i0 = 0; i0 < n; i0 += kW) {
     const std::size_t len = std::min<std::size_t>(kW, n - i0);
     for (std::size_t j = 0; j < kW; ++j) {
-      P[j] = point_from_ecef(r_ecef_m[i0 + std::min(j, len - 1)], spec_.reference_radius_m);
+      const Eigen::Vector3d& r = r_ecef_m[i0 + std::min(j, len - 1)];
+      x[j] = r.x();
+      y[j] = r.y();
+      z[j] = r.z();
     }
-    synthesize_block(tb, s.c.data(), tau, nd, P, out);
-    for (std::size_t j = 0; j < len; ++j) {
-      const double b[3] = {out[0][j], out[1][j], out[2][j]};
-      B_ecef_T[i0 + j] = spherical_to_ecef(b, P[j]);
-    }
+    synthesize_block(tb, e.data(), nd, spec_.reference_radius_m, x, y, z, out);
+    for (std::size_t j = 0; j < len; ++j) B_ecef_T[i0 + j] = {out[0][j], out[1][j], out[2][j]};
   }
 }
 
