@@ -174,7 +174,7 @@ ModelSpec read_igrf_table(std::istream& in, const std::string& source) {
     if (tok[0] != "g" && tok[0] != "h")
       lr.fail("row must start with g or h, found '" + std::string(tok[0]) + "'");
     if (tok.size() != ncol + 3) {
-      lr.fail("row has " + std::to_string(tok.size() - 3 < 1000 ? tok.size() - 3 : 0) +
+      lr.fail("row has " + std::to_string(tok.size() >= 3 ? tok.size() - 3 : 0) +
               " values, the header names " + std::to_string(ncol) + " columns");
     }
     const int n = lr.integer(tok[1], "degree n");
