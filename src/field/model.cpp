@@ -97,8 +97,8 @@ Tables make_tables(const std::vector<double>& rec, const std::vector<double>& cm
 
 // One point. out = (B_r, B_theta, B_phi); with kRate also their time derivatives per year.
 template <bool kRate>
-void synthesize(const Tables& tb, const double* c, double tau, int nd, const Point& P,
-                double out[3], double dout[3]) {
+void synthesize(const Tables& tb, const double* c, double tau, int nd, const Point& P, double out[3],
+                double dout[3]) {
   double br = 0.0, bt = 0.0, bp = 0.0;
   double dbr = 0.0, dbt = 0.0, dbp = 0.0;
   double cm = 1.0, sm = 0.0;  // cos(m phi), sin(m phi)
@@ -199,8 +199,8 @@ int lane_rows(int N) {
 // One point at the model's full degree N, the orders in lanes (see lane_rows for the tables).
 // Same results as synthesize to rounding; out and dout as there.
 template <bool kRate>
-void synthesize_lanes(const double* rec, const double* c, double tau, int N, const Point& P,
-                      double out[3], double dout[3]) {
+void synthesize_lanes(const double* rec, const double* c, double tau, int N, const Point& P, double out[3],
+                      double dout[3]) {
   const double rho = P.rho, t = P.t, u = P.u;
   const double rt = rho * t, rho2 = rho * rho;
   double br[kW] = {}, bt[kW] = {}, bp[kW] = {};
@@ -431,8 +431,8 @@ void synthesize_block(const Tables& tb, const double* e, int nd, double a_ref, c
 
 // One point: the lane kernel at full degree, the scalar one for truncations.
 template <bool kRate>
-void synthesize_point(const Tables& tb, const double* c, double tau, int nd, const Point& P,
-                      double out[3], double dout[3]) {
+void synthesize_point(const Tables& tb, const double* c, double tau, int nd, const Point& P, double out[3],
+                      double dout[3]) {
   if (nd == tb.degree) {
     synthesize_lanes<kRate>(tb.rec + 2 * tb.records, c + 4 * tb.records, tau, nd, P, out, dout);
   } else {
@@ -441,7 +441,8 @@ void synthesize_point(const Tables& tb, const double* c, double tau, int nd, con
 }
 
 void check_set(const CoefficientSet& s, const std::string& source, const char* what) {
-  if (s.degree < 1) throw Error(source + ": " + what + " has degree " + std::to_string(s.degree) + ", must be >= 1");
+  if (s.degree < 1)
+    throw Error(source + ": " + what + " has degree " + std::to_string(s.degree) + ", must be >= 1");
   const auto n = static_cast<std::size_t>(coefficient_count(s.degree));
   if (s.g.size() != n || s.h.size() != n) {
     throw Error(source + ": " + what + " has " + std::to_string(s.g.size()) + " g and " +
@@ -519,10 +520,10 @@ FieldModel::FieldModel(ModelSpec spec) : spec_(std::move(spec)) {
         s.c[r] = base.g_nm(n, m) * kNanoTesla;
         s.c[r + 1] = base.h_nm(n, m) * kNanoTesla;
         if (rate != nullptr) {
-          s.c[r + 2] = (rate->g_nm(n, m) - (span > 0 ? base.g_nm(n, m) : 0.0)) /
-                       (span > 0 ? span : 1.0) * kNanoTesla;
-          s.c[r + 3] = (rate->h_nm(n, m) - (span > 0 ? base.h_nm(n, m) : 0.0)) /
-                       (span > 0 ? span : 1.0) * kNanoTesla;
+          s.c[r + 2] =
+              (rate->g_nm(n, m) - (span > 0 ? base.g_nm(n, m) : 0.0)) / (span > 0 ? span : 1.0) * kNanoTesla;
+          s.c[r + 3] =
+              (rate->h_nm(n, m) - (span > 0 ? base.h_nm(n, m) : 0.0)) / (span > 0 ? span : 1.0) * kNanoTesla;
         }
       }
     }
@@ -582,23 +583,22 @@ bool FieldModel::covers_year(double year) const {
 int FieldModel::degree_for(const EvalOptions& opt) const {
   if (opt.degree < 0) throw Error("degree " + std::to_string(opt.degree) + " is negative");
   if (opt.degree > degree_) {
-    throw Error("degree " + std::to_string(opt.degree) + " exceeds the degree " +
-                std::to_string(degree_) + " of model " + spec_.name);
+    throw Error("degree " + std::to_string(opt.degree) + " exceeds the degree " + std::to_string(degree_) +
+                " of model " + spec_.name);
   }
   return opt.degree == 0 ? degree_ : opt.degree;
 }
 
-const FieldModel::Segment& FieldModel::segment_for(double year, const EvalOptions& opt,
-                                                   double& tau) const {
+const FieldModel::Segment& FieldModel::segment_for(double year, const EvalOptions& opt, double& tau) const {
   if (!std::isfinite(year)) throw Error("field model " + spec_.name + ": time is not finite");
   if (!opt.extrapolate && !covers_year(year)) {
-    throw Error("field model " + spec_.name + ": year " + fmt("%.4f", year) +
-                " is outside its valid span " +
+    throw Error("field model " + spec_.name + ": year " + fmt("%.4f", year) + " is outside its valid span " +
                 fmt("%.4f to %.4f", spec_.valid_from_year, spec_.valid_to_year) +
                 " (ask to extrapolate to continue it linearly)");
   }
   auto it = std::upper_bound(segment_start_.begin(), segment_start_.end(), year);
-  std::size_t i = it == segment_start_.begin() ? 0 : static_cast<std::size_t>(it - segment_start_.begin()) - 1;
+  std::size_t i =
+      it == segment_start_.begin() ? 0 : static_cast<std::size_t>(it - segment_start_.begin()) - 1;
   tau = year - segments_[i].t0_year;
   return segments_[i];
 }
@@ -658,8 +658,7 @@ SphericalField FieldModel::spherical(double year, const Geocentric& p, const Eva
   return {b[0], b[1], b[2]};
 }
 
-Eigen::Vector3d FieldModel::ecef(double year, const Eigen::Vector3d& r_ecef_m,
-                                 const EvalOptions& opt) const {
+Eigen::Vector3d FieldModel::ecef(double year, const Eigen::Vector3d& r_ecef_m, const EvalOptions& opt) const {
   check_radius(r_ecef_m.norm(), opt);
   double tau = 0.0;
   const Segment& s = segment_for(year, opt, tau);
