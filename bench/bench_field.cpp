@@ -24,9 +24,9 @@
 // only when asked to extrapolate, so its WMM calls pass EvalOptions::extrapolate (GeographicLib
 // does not check heights). The radius check runs either way.
 #include <GeographicLib/Config.h>
-#include <GeographicLib/MagneticModel.hpp>
 #include <benchmark/benchmark.h>
 #include <stdlib.h>  // mkdtemp
+#include <GeographicLib/MagneticModel.hpp>
 
 #include <algorithm>
 #include <bit>
@@ -61,9 +61,9 @@ constexpr double kDeg = kPi / 180.0;
 constexpr double kSecondsPerModelYear = 365.25 * 86400.0;  // magadcs's rate unit, T/s
 
 struct Points {
-  std::vector<mf::Geodetic> geodetic;  // radians, for magadcs
+  std::vector<mf::Geodetic> geodetic;         // radians, for magadcs
   std::vector<double> lat_deg, lon_deg, h_m;  // the same points in degrees, for GeographicLib
-  std::vector<Eigen::Vector3d> ecef;   // WGS84 ECEF [m]
+  std::vector<Eigen::Vector3d> ecef;          // WGS84 ECEF [m]
 };
 
 Points make_points(std::size_t n, std::uint64_t seed) {
@@ -101,7 +101,7 @@ struct ModelPair {
   std::optional<mf::FieldModel> mag;
   std::unique_ptr<GeographicLib::MagneticModel> geo;
   mf::EvalOptions opt;
-  double max_diff_nT = 0.0;       // largest component difference over all checks (field)
+  double max_diff_nT = 0.0;         // largest component difference over all checks (field)
   double max_rate_diff_nTyr = 0.0;  // and of the secular rate
 };
 
@@ -154,8 +154,8 @@ void write_wmmf2(const mf::ModelSpec& spec, const fs::path& dir, const std::stri
                 "Type            linear\n"
                 "ByteOrder       little\n"
                 "ID              %s\n",
-                name.c_str(), spec.name.c_str(), spec.reference_radius_m, e.year,
-                spec.valid_from_year, spec.valid_to_year, id8.c_str());
+                name.c_str(), spec.name.c_str(), spec.reference_radius_m, e.year, spec.valid_from_year,
+                spec.valid_to_year, id8.c_str());
   std::string cof = id8;
   put_set(cof, e);
   put_set(cof, *spec.secular_variation);
@@ -268,9 +268,9 @@ ModelPair setup_wmm2025(const fs::path& tmp) {
 // ---- Benchmarks -----------------------------------------------------------------------------
 void per_point(benchmark::State& st, std::size_t points) {
   st.SetItemsProcessed(st.iterations() * static_cast<std::int64_t>(points));
-  st.counters["t_point"] = benchmark::Counter(static_cast<double>(points),
-                                              benchmark::Counter::kIsIterationInvariantRate |
-                                                  benchmark::Counter::kInvert);
+  st.counters["t_point"] =
+      benchmark::Counter(static_cast<double>(points),
+                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 bool skip(benchmark::State& st, const ModelPair& p) {
@@ -279,6 +279,8 @@ bool skip(benchmark::State& st, const ModelPair& p) {
   return true;
 }
 
+// The loop variable of Google Benchmark's `for (auto _ : state)` is never read, by design.
+// NOLINTBEGIN(clang-analyzer-deadcode.DeadStores)
 void mag_geodetic(benchmark::State& st, const ModelPair* p) {
   if (skip(st, *p)) return;
   const Points& pts = single_points();
@@ -381,8 +383,7 @@ void geo_batch(benchmark::State& st, const ModelPair* p) {
     for (std::size_t i = 0; i < kBatch; ++i) {
       const Eigen::Vector3d& r = pts.ecef[i];
       double bxt, byt, bzt;
-      p->geo->FieldGeocentric(kYear, r.x(), r.y(), r.z(), out[i].x(), out[i].y(), out[i].z(),
-                              bxt, byt, bzt);
+      p->geo->FieldGeocentric(kYear, r.x(), r.y(), r.z(), out[i].x(), out[i].y(), out[i].z(), bxt, byt, bzt);
       benchmark::DoNotOptimize(bxt);
     }
     benchmark::DoNotOptimize(out.data());
@@ -390,6 +391,7 @@ void geo_batch(benchmark::State& st, const ModelPair* p) {
   }
   per_point(st, kBatch);
 }
+// NOLINTEND(clang-analyzer-deadcode.DeadStores)
 
 void register_model(const ModelPair& p) {
   using Fn = void (*)(benchmark::State&, const ModelPair*);
@@ -416,7 +418,8 @@ void register_model(const ModelPair& p) {
 std::string describe(const ModelPair& p) {
   if (!p.error.empty()) return "skipped: " + p.error;
   char buf[256];
-  std::snprintf(buf, sizeof buf, "degree %d; agreement with GeographicLib: max |dB| %.2e nT, max |dB/dt| %.2e nT/yr",
+  std::snprintf(buf, sizeof buf,
+                "degree %d; agreement with GeographicLib: max |dB| %.2e nT, max |dB/dt| %.2e nT/yr",
                 p.mag->degree(), p.max_diff_nT, p.max_rate_diff_nTyr);
   return buf;
 }

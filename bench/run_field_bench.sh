@@ -3,7 +3,8 @@
 # of each case and the ratio magadcs / GeographicLib, both taken from the same run.
 #
 # Usage: bench/run_field_bench.sh [BUILD_DIR] [extra Google Benchmark arguments...]
-#   BUILD_DIR defaults to build-bench/, then build/, under the repository root.
+#   BUILD_DIR defaults to the first of build-bench/, build/release/ (tools/test.sh) and build/
+#   under the repository root that holds bench/bench_field.
 #   BENCH_JSON=FILE keeps the raw Google Benchmark JSON in FILE.
 # Defaults: 5 repetitions of at least 0.2 s each, randomly interleaved, medians reported
 # (about 40 s on a 2-core machine). Later arguments override them.
@@ -18,7 +19,7 @@ if [[ $# -gt 0 && -d $1 ]]; then
   build=$1
   shift
 else
-  for d in "$root/build-bench" "$root/build"; do
+  for d in "$root/build-bench" "$root/build/release" "$root/build"; do
     if [[ -x $d/bench/bench_field ]]; then
       build=$d
       break
