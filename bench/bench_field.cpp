@@ -438,7 +438,6 @@ int main(int argc, char** argv) {
   const ModelPair igrf = setup_igrf14();
   const ModelPair wmm = setup_wmm2025(tmp);
   for (const ModelPair* p : {&igrf, &wmm}) {
-    std::fprintf(stderr, "%s: %s\n", p->label.c_str(), describe(*p).c_str());
     benchmark::AddCustomContext(p->label, describe(*p));
   }
   benchmark::AddCustomContext("compiler", __VERSION__);

@@ -114,6 +114,11 @@ for model in ("IGRF-14", "WMM-2025"):
 print()
 print("Ratios are magadcs time / GeographicLib time (medians of the same run); speed-up = 1 / ratio.")
 print("GeographicLib's FieldGeocentric and operator() always compute the secular rate as well.")
-print("Speed goals: %s" % ("all met" if all_met and not missing else "NOT all met" if not missing else "not evaluated (benchmarks skipped)"))
+if not all_met:
+    print("Speed goals: NOT all met")
+elif missing:
+    print("Speed goals: met where evaluated; some benchmarks were skipped")
+else:
+    print("Speed goals: all met")
 sys.exit(1 if missing or errors else 0)
 PY
