@@ -15,6 +15,8 @@ add_library(magadcs
   field/loaders.cpp
   field/dipole.cpp
   field/accuracy.cpp
+  attitude/quaternion.cpp
+  attitude/dynamics.cpp
   ${builtin_cpp})
 target_include_directories(magadcs
   PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/include

@@ -7,7 +7,9 @@ add_executable(magadcs_tests
   field/test_gmt.cpp
   field/test_model.cpp
   field/test_dipole.cpp
-  field/test_loaders.cpp)
+  field/test_loaders.cpp
+  attitude/test_quaternion.cpp
+  attitude/test_dynamics.cpp)
 target_include_directories(magadcs_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(magadcs_tests PRIVATE magadcs magadcs_options GTest::gtest_main)
 target_compile_definitions(magadcs_tests PRIVATE
