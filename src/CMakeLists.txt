@@ -15,6 +15,11 @@ add_library(magadcs
   field/loaders.cpp
   field/dipole.cpp
   field/accuracy.cpp
+  orbit/elements.cpp
+  orbit/kepler.cpp
+  orbit/propagator.cpp
+  orbit/orbital_frame.cpp
+  orbit/earth_rotation.cpp
   attitude/quaternion.cpp
   attitude/dynamics.cpp
   ${builtin_cpp})
