@@ -8,6 +8,10 @@ add_executable(magadcs_tests
   field/test_model.cpp
   field/test_dipole.cpp
   field/test_loaders.cpp
+  orbit/test_kepler.cpp
+  orbit/test_elements.cpp
+  orbit/test_propagator.cpp
+  orbit/test_orbital_frame.cpp
   attitude/test_quaternion.cpp
   attitude/test_dynamics.cpp)
 target_include_directories(magadcs_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
