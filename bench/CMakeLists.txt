@@ -33,3 +33,8 @@ add_executable(bench_field bench_field.cpp)
 target_link_libraries(bench_field PRIVATE magadcs magadcs_options GeographicLib::GeographicLib
                       benchmark::benchmark)
 target_compile_definitions(bench_field PRIVATE MAGADCS_SHARED_DIR="${MAGADCS_SHARED_DIR}")
+
+# The simulator beside scipy_sim.py and octave_sim.m (shared/peers); run_sim_bench.sh prints ratios.
+add_executable(bench_sim bench_sim.cpp)
+target_link_libraries(bench_sim PRIVATE magadcs magadcs_options benchmark::benchmark)
+target_compile_definitions(bench_sim PRIVATE MAGADCS_SHARED_DIR="${MAGADCS_SHARED_DIR}")

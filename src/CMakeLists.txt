@@ -22,9 +22,14 @@ add_library(magadcs
   orbit/earth_rotation.cpp
   attitude/quaternion.cpp
   attitude/dynamics.cpp
+  control/actuation.cpp
+  control/pd.cpp
+  sim/simulator.cpp
+  io/scenario.cpp
+  io/results.cpp
   ${builtin_cpp})
 target_include_directories(magadcs
   PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/field)
-target_link_libraries(magadcs PUBLIC Eigen3::Eigen magadcs_options PRIVATE PkgConfig::ERFA)
+target_link_libraries(magadcs PUBLIC Eigen3::Eigen magadcs_options PRIVATE PkgConfig::ERFA yaml-cpp Boost::headers nlohmann_json::nlohmann_json)
 target_compile_options(magadcs PRIVATE -fopenmp-simd)

@@ -13,9 +13,12 @@ add_executable(magadcs_tests
   orbit/test_propagator.cpp
   orbit/test_orbital_frame.cpp
   attitude/test_quaternion.cpp
-  attitude/test_dynamics.cpp)
+  attitude/test_dynamics.cpp
+  sim/test_simulator.cpp
+  sim/test_reference_scipy.cpp
+  io/test_scenario.cpp)
 target_include_directories(magadcs_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(magadcs_tests PRIVATE magadcs magadcs_options GTest::gtest_main)
+target_link_libraries(magadcs_tests PRIVATE magadcs magadcs_options GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(magadcs_tests PRIVATE
   MAGADCS_SHARED_DIR="${MAGADCS_SHARED_DIR}"
   MAGADCS_GEOMAGNETISM_DIR="${MAGADCS_GEOMAGNETISM_DIR}"

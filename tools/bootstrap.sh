@@ -11,7 +11,7 @@ debs=(
   libeigen3-dev liberfa-dev libboost-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libgeographiclib-dev gmt
-  nodejs npm python3
+  nodejs npm python3 python3-numpy python3-scipy
 )
 missing=()
 for p in "${debs[@]}"; do

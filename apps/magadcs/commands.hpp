@@ -9,5 +9,7 @@ namespace magadcs::cli {
 
 // Registers `field`; the returned function runs it after parsing.
 std::function<int()> add_field_command(CLI::App& app);
+// Registers `simulate`.
+std::function<int()> add_simulate_command(CLI::App& app);
 
 }  // namespace magadcs::cli

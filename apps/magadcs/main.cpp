@@ -15,6 +15,7 @@ int main(int argc, char** argv) try {
   app.set_version_flag("--version", std::string("magadcs ") + magadcs::kVersion);
   app.require_subcommand(1);
   auto run_field = magadcs::cli::add_field_command(app);
+  auto run_simulate = magadcs::cli::add_simulate_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -22,6 +23,7 @@ int main(int argc, char** argv) try {
   }
   try {
     if (app.got_subcommand("field")) return run_field();
+    if (app.got_subcommand("simulate")) return run_simulate();
   } catch (const magadcs::Error& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;

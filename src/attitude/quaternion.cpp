@@ -31,12 +31,19 @@ Quaternion Quaternion::normalized() const {
 }
 
 Eigen::Matrix3d Quaternion::matrix() const {
-  const Quaternion u = normalized();
-  const Eigen::Vector3d q = u.vec();
-  const double q4 = u.scalar();
-  // eq. 3.24
-  return (q4 * q4 - q.squaredNorm()) * Eigen::Matrix3d::Identity() + 2.0 * q * q.transpose() -
-         2.0 * q4 * skew(q);
+  // eq. 3.24 is homogeneous of degree 2 in q, so R(q/|q|) = R(q) / |q|^2: no square root.
+  const double n2 = v_.squaredNorm();
+  if (!std::isfinite(n2)) throw Error("quaternion is not finite");
+  if (n2 == 0.0) throw Error("quaternion is zero: it describes no rotation");
+  const double s = 1.0 / n2;
+  const double q1 = v_[0], q2 = v_[1], q3 = v_[2], q4 = v_[3];
+  const double d = (q4 * q4 - q1 * q1 - q2 * q2 - q3 * q3) * s;
+  const double t = 2.0 * s;
+  Eigen::Matrix3d R;
+  R << d + t * q1 * q1, t * (q1 * q2 + q4 * q3), t * (q1 * q3 - q4 * q2),  //
+      t * (q2 * q1 - q4 * q3), d + t * q2 * q2, t * (q2 * q3 + q4 * q1),   //
+      t * (q3 * q1 + q4 * q2), t * (q3 * q2 - q4 * q1), d + t * q3 * q3;
+  return R;
 }
 
 Quaternion Quaternion::from_matrix(const Eigen::Matrix3d& R) {
@@ -67,7 +74,8 @@ Quaternion Quaternion::from_matrix(const Eigen::Matrix3d& R) {
       q << (R(0, 2) + R(2, 0)) * f, (R(1, 2) + R(2, 1)) * f, 0.5 * s, (R(0, 1) - R(1, 0)) * f;
       break;
   }
-  return Quaternion(Eigen::Vector4d(q.normalized())).canonical();
+  // |q| = 1 to rounding for an orthonormal R; q4 >= 0 (q and -q are the same rotation)
+  return Quaternion(q).canonical();
 }
 
 Quaternion Quaternion::from_hamilton(const Eigen::Vector4d& wxyz) {

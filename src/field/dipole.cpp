@@ -48,6 +48,20 @@ DipoleField DipoleField::axial(const FieldModel& model, double year, const EvalO
   return axial(model.coefficients_at(year, opt), model.reference_radius_m());
 }
 
+DipoleField DipoleField::from_parameters(double H0_T, double coelevation_rad, double east_longitude_rad,
+                                         double a) {
+  if (!std::isfinite(H0_T) || !std::isfinite(coelevation_rad) || !std::isfinite(east_longitude_rad) ||
+      !std::isfinite(a)) {
+    throw Error("dipole parameters are not finite");
+  }
+  if (!(H0_T > 0.0)) throw Error("dipole strength H0 must be positive");
+  if (!(a > 0.0)) throw Error("dipole reference radius must be positive");
+  const double st = std::sin(coelevation_rad);
+  const Eigen::Vector3d m(st * std::cos(east_longitude_rad), st * std::sin(east_longitude_rad),
+                          std::cos(coelevation_rad));  // eq. 2.47 at theta_g = 0
+  return {from_vector(m * H0_T * 1e9), a};
+}
+
 Eigen::Vector3d DipoleField::ecef(const Eigen::Vector3d& r) const {
   const double R = r.norm();
   if (!std::isfinite(R)) throw Error("dipole field: position is not finite");

@@ -59,6 +59,22 @@ frames)
   [ "$(rc)" = 0 ] || fail "exit $(rc)"; has out '^year,Bx_ecef_nT,By_ecef_nT,Bz_ecef_nT$'
   run field --model wmm-2025 --lat 0 --lon 0 --alt-km 500 --date 2026-03-20T00:00:00 --frame eci
   [ "$(rc)" = 0 ] || fail "exit $(rc)"; has out '^year,Bx_eci_nT,By_eci_nT,Bz_eci_nT$' ;;
+simulate)
+  src=$(cd "$(dirname "$0")/../.." && pwd)
+  run simulate "$src/examples/thesis/6_2_no_control_6deg.yaml" -o "$tmp/run"
+  [ "$(rc)" = 0 ] || fail "exit $(rc)"
+  has out '"final_pointing_error_deg"'
+  [ -f "$tmp/run/history.csv" ] && [ -f "$tmp/run/summary.json" ] || fail "results missing"
+  head -1 "$tmp/run/history.csv" | grep -q '^t_s,q1_bo,q2_bo,q3_bo,q4_bo,roll_deg' || fail "history header"
+  python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["rhs_evaluations"] > 0' "$tmp/run/summary.json" || fail "summary" ;;
+simulate_bad)
+  printf 'epoch: 2026-01-01\nspacecraft: {inertia_kgm2: [1, 1, 3]}\n' > "$tmp/bad.yaml"
+  run simulate "$tmp/bad.yaml" -o "$tmp/run"
+  [ "$(rc)" = 2 ] || fail "exit $(rc), want 2"
+  has err "bad.yaml:2: spacecraft.inertia_kgm2: .*triangle"
+  [ ! -e "$tmp/run" ] || fail "an invalid scenario must write nothing"
+  run simulate "$tmp/missing.yaml"
+  [ "$(rc)" = 2 ] || fail "exit $(rc), want 2"; has err 'cannot open the scenario file' ;;
 *) echo "unknown case $case_name"; exit 2 ;;
 esac
 echo "ok [$case_name]"

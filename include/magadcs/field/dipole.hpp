@@ -41,6 +41,11 @@ class DipoleField {
   static DipoleField tilted(const FieldModel& model, double year, const EvalOptions& opt = {});
   static DipoleField axial(const FieldModel& model, double year, const EvalOptions& opt = {});
 
+  // A dipole given by its strength [T at the reference radius], co-elevation and east
+  // longitude of m (eq. 2.40-2.42), e.g. the thesis's 30115 nT, 169.54 deg, 108.43 deg.
+  static DipoleField from_parameters(double H0_T, double coelevation_rad, double east_longitude_rad,
+                                     double reference_radius_m = 6371.2e3);
+
   [[nodiscard]] const DipoleParameters& parameters() const { return p_; }
   // Field [T] in ECEF at an ECEF position [m]; throws Error inside the core radius.
   [[nodiscard]] Eigen::Vector3d ecef(const Eigen::Vector3d& r_ecef_m) const;

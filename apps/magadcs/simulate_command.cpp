@@ -1,0 +1,38 @@
+// magadcs simulate: run a scenario's nonlinear simulation and write its results.
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "commands.hpp"
+#include "magadcs/io/results.hpp"
+#include "magadcs/io/scenario.hpp"
+
+namespace magadcs::cli {
+
+std::function<int()> add_simulate_command(CLI::App& app) {
+  struct Args {
+    std::string scenario;
+    std::string out = "out";
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand("simulate", "Run the nonlinear simulation of a scenario file");
+  sub->add_option("scenario", a->scenario, "Scenario file (YAML; see docs/scenario.md)")->required();
+  sub->add_option("-o,--output", a->out, "Output folder for history.csv and summary.json")
+      ->capture_default_str();
+  sub->footer(
+      "Writes OUT/history.csv (one row per output sample: quaternion q_bo, Euler 1-2-3 angles, rates,\n"
+      "field in body and orbital frames, commanded and applied moment, torques, pointing error) and\n"
+      "OUT/summary.json (final error, settling time, peak and RMS moment, energy, wall time), then\n"
+      "prints the summary. Exit status 2 when the scenario is invalid; nothing is written then.");
+  return [a]() -> int {
+    io::LoadedScenario ls = io::load_scenario(a->scenario);
+    const sim::Result r = sim::simulate(ls.scenario, *ls.controller);
+    io::write_results(a->out, ls.scenario, r, ls.controller->name());
+    std::cout << io::summary_json(ls.scenario, r, ls.controller->name()) << "\n";
+    std::cerr << "wrote " << a->out << "/history.csv (" << r.history.size() << " rows) and " << a->out
+              << "/summary.json\n";
+    return 0;
+  };
+}
+
+}  // namespace magadcs::cli

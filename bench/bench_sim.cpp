@@ -1,0 +1,158 @@
+// The nonlinear simulator beside the peers a user would otherwise run (shared/peers/):
+// scipy_sim.py (solve_ivp RK45 and a hand-written RK4) and octave_sim.m (ode45, RK4), on the
+// problem stated in octave_sim.m's header: circular 380 km orbit at 51.6 deg, the thesis's tilted
+// dipole, P-D mapping law, I = diag(1, 1.4, 0.6). Every case reports the wall time per simulated
+// second ("s_per_sim_s") so that runs of different spans compare; run_sim_bench.sh prints the
+// ratios. The peers are started as processes and timed by their own clocks (their printed wall
+// times exclude interpreter start-up), on a shorter span.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <regex>
+#include <string>
+
+#include "magadcs/control/pd.hpp"
+#include "magadcs/field/loaders.hpp"
+#include "magadcs/orbit/elements.hpp"
+#include "magadcs/sim/simulator.hpp"
+
+namespace {
+
+using namespace magadcs;
+constexpr double kDeg = M_PI / 180.0;
+
+sim::Scenario peer_problem(double T) {
+  sim::Scenario sc;
+  sc.epoch = Epoch::parse("2000-01-01T00:00:00");
+  sc.spacecraft.inertia = Inertia::diagonal(1.0, 1.4, 0.6);
+  sc.mu = 3.986004418e14;
+  sc.orbit0 = orbit::to_state({6378137.0 + 380e3, 0.0, 51.6 * kDeg, 0.0, 0.0, 0.0}, sc.mu);
+  sc.field.dipole = field::DipoleField::from_parameters(30115e-9, 169.54 * kDeg, 108.43 * kDeg, 6371.2e3);
+  sc.field.theta_g0_rad = 0.0;
+  sc.field.earth_rate_radps = 7.2921152e-5;
+  sc.q_bo0 = Quaternion::from_axis_angle({1, 1, 1}, 30 * kDeg);
+  sc.w0_radps = Eigen::Vector3d(0.02, -0.02, 0.01);
+  sc.w0_frame = sim::RateFrame::body_orbit;
+  sc.duration_s = T;
+  sc.output_step_s = 60.0;
+  return sc;
+}
+
+const control::PdController& peer_law() {
+  static const control::PdController pd(Eigen::Matrix3d::Identity() * 1e-4,
+                                        Eigen::Matrix3d::Identity() * 5e-3, control::MomentLaw::mapping);
+  return pd;
+}
+
+void run_magadcs(benchmark::State& state, sim::Scenario sc) {
+  double wall = 0.0;
+  long n = 0;
+  for (auto _ : state) {
+    const sim::Result r = sim::simulate(sc, peer_law());
+    benchmark::DoNotOptimize(r.history.back().q_bi);
+    wall += r.summary.wall_time_s;
+    ++n;
+  }
+  state.counters["s_per_sim_s"] = wall / static_cast<double>(n) / sc.duration_s;
+  state.counters["s_per_sim_day"] = wall / static_cast<double>(n) / sc.duration_s * 86400.0;
+}
+
+void BM_magadcs_rk4_1s_dipole(benchmark::State& state) {
+  sim::Scenario sc = peer_problem(86400.0);
+  sc.integrator.method = sim::Integrator::rk4;
+  sc.integrator.step_s = 1.0;
+  run_magadcs(state, sc);
+}
+BENCHMARK(BM_magadcs_rk4_1s_dipole)->Unit(benchmark::kMillisecond);
+
+void BM_magadcs_dopri5_1e8_dipole(benchmark::State& state) {
+  sim::Scenario sc = peer_problem(86400.0);
+  sc.integrator.method = sim::Integrator::dopri5;
+  sc.integrator.rtol = 1e-8;
+  sc.integrator.atol = 1e-10;
+  run_magadcs(state, sc);
+}
+BENCHMARK(BM_magadcs_dopri5_1e8_dipole)->Unit(benchmark::kMillisecond);
+
+// The same law on the HokieSat orbit (sec. 6.1.1) with the full field to degree 10 (the thesis's
+// IGRF table) in place of the dipole.
+void BM_magadcs_rk4_1s_igrf10_hokiesat(benchmark::State& state) {
+  sim::Scenario sc = peer_problem(86400.0);
+  sc.epoch = Epoch::parse("1999-07-27T02:51:34.6");
+  sc.orbit0 = orbit::to_state({6764.44e3, 9.877e-4, 51.6 * kDeg, 356.9 * kDeg, 143.5 * kDeg, 216.6 * kDeg});
+  sc.mu = orbit::kMuEarth_m3ps2;
+  sc.field = {};
+  sc.field.model = std::make_shared<field::FieldModel>(field::builtin_model("thesis-b1"));
+  sc.field.options.degree = 10;
+  sc.integrator.method = sim::Integrator::rk4;
+  sc.integrator.step_s = 1.0;
+  run_magadcs(state, sc);
+}
+BENCHMARK(BM_magadcs_rk4_1s_igrf10_hokiesat)->Unit(benchmark::kMillisecond);
+
+// Runs a peer once and reads the median wall time it prints for `label`.
+double run_peer(const std::string& cmd, const std::string& label) {
+  std::unique_ptr<FILE, int (*)(FILE*)> p(popen(cmd.c_str(), "r"), pclose);
+  if (!p) return -1.0;
+  std::string out;
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p.get())) out += buf;
+  const std::regex re(label + R"(\s+wall \[s\]:.*median ([0-9.eE+-]+))");
+  std::smatch m;
+  if (!std::regex_search(out, m, re)) return -1.0;
+  return std::stod(m[1]);
+}
+
+void peer_benchmark(benchmark::State& state, const std::string& cmd, const std::string& label, double T) {
+  for (auto _ : state) {
+    const double wall = run_peer(cmd, label);
+    if (wall <= 0.0) {
+      state.SkipWithError(("peer did not run: " + cmd).c_str());
+      return;
+    }
+    state.SetIterationTime(wall);
+    state.counters["s_per_sim_s"] = wall / T;
+    state.counters["s_per_sim_day"] = wall / T * 86400.0;
+  }
+}
+
+const std::string kPeers = std::string(MAGADCS_SHARED_DIR) + "/peers";
+
+void BM_scipy_rk4_1s(benchmark::State& state) {
+  const double T = 2000.0;
+  peer_benchmark(state, "/usr/bin/python3 " + kPeers + "/scipy_sim.py " + std::to_string(T) + " 1 2>&1",
+                 "rk4h1", T);
+}
+BENCHMARK(BM_scipy_rk4_1s)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
+
+void BM_scipy_rk45_1e8(benchmark::State& state) {
+  const double T = 2000.0;
+  peer_benchmark(state, "/usr/bin/python3 " + kPeers + "/scipy_sim.py " + std::to_string(T) + " 1 2>&1",
+                 "RK45", T);
+}
+BENCHMARK(BM_scipy_rk45_1e8)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
+
+void BM_octave_rk4_1s(benchmark::State& state) {
+  const double T = 300.0;
+  peer_benchmark(
+      state,
+      "SIM_T=" + std::to_string(T) + " SIM_RUNS=1 octave --no-gui --quiet " + kPeers + "/octave_sim.m 2>&1",
+      "rk4h1", T);
+}
+BENCHMARK(BM_octave_rk4_1s)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
+
+void BM_octave_ode45(benchmark::State& state) {
+  const double T = 300.0;
+  peer_benchmark(
+      state,
+      "SIM_T=" + std::to_string(T) + " SIM_RUNS=1 octave --no-gui --quiet " + kPeers + "/octave_sim.m 2>&1",
+      "ode45", T);
+}
+BENCHMARK(BM_octave_ode45)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

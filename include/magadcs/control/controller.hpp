@@ -1,0 +1,52 @@
+// The controller interface: what a magnetic control law sees and what it returns.
+//
+// A controller turns a Measurement into a commanded magnetic moment [A m^2, body axes] before
+// actuator limits. Continuous controllers (sample_period_s() == 0) are evaluated wherever the
+// integrator needs the right-hand side and must be pure functions of the measurement.
+// Sampled controllers (period > 0) are called once at each sample time t_k = k T and their
+// command is held until t_(k+1) (zero-order hold); they may keep internal state between
+// calls (filters, integrators, estimators). Controllers that need the field's rate of change
+// as a magnetometer sees it (B-dot) say so with needs_field_rate(), and the simulator then
+// fills Measurement::dBdt_body_Tps.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+
+#include "magadcs/attitude/quaternion.hpp"
+
+namespace magadcs::control {
+
+struct Measurement {
+  double t_s = 0.0;            // time since the scenario epoch
+  Quaternion q_bo;             // body relative to the orbital frame
+  Eigen::Vector3d w_bo_radps;  // body rate relative to the orbital frame, body axes
+  Eigen::Vector3d w_bi_radps;  // body rate relative to inertial, body axes
+  Eigen::Vector3d B_body_T;    // geomagnetic field, body axes
+  Eigen::Vector3d dBdt_body_Tps = Eigen::Vector3d::Zero();  // d/dt of B_body_T (only if needs_field_rate)
+};
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  [[nodiscard]] virtual std::string name() const = 0;
+  // The commanded moment [A m^2] in body axes.
+  virtual Eigen::Vector3d command(const Measurement& m) = 0;
+  [[nodiscard]] virtual double sample_period_s() const { return 0.0; }
+  [[nodiscard]] virtual bool needs_field_rate() const { return false; }
+  virtual void reset() {}
+  [[nodiscard]] virtual std::unique_ptr<Controller> clone() const = 0;
+};
+
+// No control: zero moment.
+class NoControl final : public Controller {
+ public:
+  [[nodiscard]] std::string name() const override { return "none"; }
+  Eigen::Vector3d command(const Measurement&) override { return Eigen::Vector3d::Zero(); }
+  [[nodiscard]] std::unique_ptr<Controller> clone() const override {
+    return std::make_unique<NoControl>(*this);
+  }
+};
+
+}  // namespace magadcs::control

@@ -1,0 +1,21 @@
+// Writing simulation results: CSV time histories and a JSON summary.
+#pragma once
+
+#include <iosfwd>
+#include <string>
+
+#include "magadcs/sim/simulator.hpp"
+
+namespace magadcs::io {
+
+// One row per output sample; the header names every column with its unit and frame.
+void write_history_csv(std::ostream& out, const sim::Result& r);
+// The summary and the scenario's name as JSON.
+std::string summary_json(const sim::Scenario& sc, const sim::Result& r, const std::string& controller);
+
+// Writes history.csv and summary.json into dir (created if needed). Both are written to
+// temporary files first and renamed into place, so that a failed run leaves no half result.
+void write_results(const std::string& dir, const sim::Scenario& sc, const sim::Result& r,
+                   const std::string& controller);
+
+}  // namespace magadcs::io

@@ -1,0 +1,128 @@
+// The nonlinear simulator (thesis eq. 5.1-5.5, sec. 6.1).
+//
+// State: the inertial attitude q_bi (thesis quaternion), the body rate w_bi (body axes), and
+// the orbit r, v (ECI), integrated together. The orbital frame comes from r, v at each
+// evaluation (sec. 3.2.1), so q_bo = q_bi * q_oi^-1 and w_bo = w_bi - R_bi w_oi (eq. 3.29) hold
+// on any orbit. Torques: gravity gradient with the true mu/r^3 (eq. 3.43), magnetic M x B
+// (eq. 3.45) from the commanded moment after actuator limits plus the residual dipole.
+// Integrators (Boost.Odeint): fixed-step RK4, adaptive Dormand-Prince 5(4) or
+// Runge-Kutta-Fehlberg 7(8); the quaternion is renormalised after every step; output at a
+// requested rate independent of the steps (steps end on output and sample times); an optional
+// settling event stops the run.
+// A run is a pure function of its inputs (no global state), so runs can go in parallel.
+#pragma once
+
+#include <Eigen/Core>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "magadcs/attitude/dynamics.hpp"
+#include "magadcs/attitude/quaternion.hpp"
+#include "magadcs/control/actuation.hpp"
+#include "magadcs/control/controller.hpp"
+#include "magadcs/field/dipole.hpp"
+#include "magadcs/field/model.hpp"
+#include "magadcs/orbit/elements.hpp"
+#include "magadcs/time/epoch.hpp"
+
+namespace magadcs::sim {
+
+struct Spacecraft {
+  Inertia inertia = Inertia::diagonal(1.0, 1.0, 1.0);
+  Eigen::Vector3d residual_dipole_Am2 = Eigen::Vector3d::Zero();
+  control::MomentLimits limits;
+};
+
+// The geomagnetic field along the orbit: a spherical-harmonic model (any degree) or a dipole.
+struct FieldSource {
+  std::shared_ptr<const field::FieldModel> model;  // used when dipole is empty
+  field::EvalOptions options;
+  std::optional<field::DipoleField> dipole;  // tilted or axial dipole, fixed in ECEF
+  // Earth rotation angle theta_g(t) = theta_g0 + rate t (eq. 3.19); theta_g0 from the epoch
+  // (ERFA GMST) unless set.
+  std::optional<double> theta_g0_rad;
+  double earth_rate_radps = 7.2921158553e-5;  // rate of GMST
+};
+
+enum class Integrator { rk4, dopri5, rkf78 };
+struct IntegratorOptions {
+  Integrator method = Integrator::dopri5;
+  double step_s = 1.0;       // RK4 step; initial step of the adaptive methods
+  double rtol = 1e-10;       // adaptive methods
+  double atol = 1e-12;       // adaptive methods (on every state component in SI)
+  double max_step_s = 60.0;  // adaptive methods
+};
+
+enum class RateFrame { body_orbit, body_inertial };  // how the initial rate is given (errata item 7)
+
+struct Settling {
+  double angle_rad = 0.0;  // pointing error threshold; 0 disables the event
+  double rate_radps = std::numeric_limits<double>::infinity();  // |w_bo| threshold
+  double hold_s = 0.0;                                          // both must hold this long
+  bool stop = false;                                            // end the run when settled
+};
+
+struct Scenario {
+  std::string name = "scenario";
+  Epoch epoch;
+  Spacecraft spacecraft;
+  orbit::State orbit0;  // at the epoch
+  bool j2 = false;
+  double mu = orbit::kMuEarth_m3ps2;
+  bool gravity_gradient = true;  // the gravity-gradient torque (off for torque-free checks)
+  FieldSource field;
+  Quaternion q_bo0;
+  Eigen::Vector3d w0_radps = Eigen::Vector3d::Zero();
+  RateFrame w0_frame = RateFrame::body_orbit;
+  IntegratorOptions integrator;
+  double duration_s = 5400.0;
+  double output_step_s = 10.0;
+  Settling settling;
+};
+
+struct Sample {
+  double t_s;
+  Quaternion q_bo;
+  Quaternion q_bi;
+  Eigen::Vector3d euler123_rad;
+  Eigen::Vector3d w_bo_radps;
+  Eigen::Vector3d w_bi_radps;
+  Eigen::Vector3d B_body_T;
+  Eigen::Vector3d B_orbit_T;
+  Eigen::Vector3d M_cmd_Am2;      // commanded (before limits)
+  Eigen::Vector3d M_applied_Am2;  // after limits, without the residual dipole
+  Eigen::Vector3d torque_gg_Nm;
+  Eigen::Vector3d torque_mag_Nm;
+  double pointing_error_rad;  // rotation angle of q_bo
+};
+
+struct Summary {
+  double final_error_rad = 0.0;
+  double final_rate_radps = 0.0;
+  std::optional<double> settling_time_s;
+  Eigen::Vector3d peak_moment_Am2 = Eigen::Vector3d::Zero();  // per axis, applied
+  double peak_moment_norm_Am2 = 0.0;
+  double rms_moment_norm_Am2 = 0.0;      // over the output samples
+  double moment_squared_integral = 0.0;  // int |M|^2 dt over the output samples [A^2 m^4 s]
+  double initial_kinetic_energy_J = 0.0;
+  double final_kinetic_energy_J = 0.0;
+  double final_time_s = 0.0;
+  bool stopped_by_event = false;
+  long steps = 0;
+  long rhs_evaluations = 0;
+  double wall_time_s = 0.0;
+};
+
+struct Result {
+  std::vector<Sample> history;
+  Summary summary;
+};
+
+// Validates the scenario (throws Error naming the field) and runs it with the controller
+// (cloned, so the caller's stays untouched).
+Result simulate(const Scenario& sc, const control::Controller& controller);
+
+}  // namespace magadcs::sim

@@ -1,0 +1,351 @@
+#include "magadcs/io/scenario.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "magadcs/control/pd.hpp"
+#include "magadcs/error.hpp"
+#include "magadcs/field/loaders.hpp"
+#include "magadcs/orbit/elements.hpp"
+
+namespace magadcs::io {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+class Reader {
+ public:
+  explicit Reader(std::string source) : source_(std::move(source)) {}
+
+  [[noreturn]] void fail(const YAML::Node& n, const std::string& path, const std::string& what) const {
+    const int line = n.IsDefined() ? n.Mark().line + 1 : 0;
+    throw Error(source_ + (line > 0 ? ":" + std::to_string(line) : "") + ": " + path + ": " + what);
+  }
+
+  // Checks that `n` is a map whose keys are all in `allowed`.
+  void keys(const YAML::Node& n, const std::string& path, const std::set<std::string>& allowed) const {
+    if (!n.IsMap()) fail(n, path.empty() ? "(top level)" : path, "expected a mapping of keys");
+    for (const auto& kv : n) {
+      const std::string k = kv.first.as<std::string>();
+      if (!allowed.count(k)) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        fail(kv.first, join(path, k), "unknown key (allowed here: " + list + ")");
+      }
+    }
+  }
+
+  YAML::Node required(const YAML::Node& map, const std::string& path, const std::string& key) const {
+    const YAML::Node n = map[key];
+    if (!n.IsDefined() || n.IsNull()) fail(map, join(path, key), "required key is missing");
+    return n;
+  }
+
+  double number(const YAML::Node& n, const std::string& path) const {
+    if (!n.IsScalar()) fail(n, path, "expected a number");
+    double v = 0.0;
+    try {
+      v = n.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(n, path, "'" + n.Scalar() + "' is not a number");
+    }
+    if (!std::isfinite(v)) fail(n, path, "must be finite");
+    return v;
+  }
+  double positive(const YAML::Node& n, const std::string& path) const {
+    const double v = number(n, path);
+    if (!(v > 0.0)) fail(n, path, "must be positive");
+    return v;
+  }
+  double number_or(const YAML::Node& map, const std::string& path, const std::string& key,
+                   double dflt) const {
+    const YAML::Node n = map[key];
+    return n.IsDefined() ? number(n, join(path, key)) : dflt;
+  }
+  bool boolean(const YAML::Node& n, const std::string& path) const {
+    if (!n.IsScalar()) fail(n, path, "expected true or false");
+    try {
+      return n.as<bool>();
+    } catch (const YAML::Exception&) {
+      fail(n, path, "'" + n.Scalar() + "' is not true or false");
+    }
+  }
+  std::string text(const YAML::Node& n, const std::string& path) const {
+    if (!n.IsScalar()) fail(n, path, "expected a string");
+    return n.Scalar();
+  }
+  std::string choice(const YAML::Node& n, const std::string& path,
+                     const std::set<std::string>& options) const {
+    const std::string s = text(n, path);
+    if (!options.count(s)) {
+      std::string list;
+      for (const auto& o : options) list += (list.empty() ? "" : ", ") + o;
+      fail(n, path, "'" + s + "' is not one of " + list);
+    }
+    return s;
+  }
+  Eigen::VectorXd vector(const YAML::Node& n, const std::string& path, int size) const {
+    if (!n.IsSequence() || static_cast<int>(n.size()) != size) {
+      fail(n, path, "expected a list of " + std::to_string(size) + " numbers");
+    }
+    Eigen::VectorXd v(size);
+    for (int i = 0; i < size; ++i)
+      v[i] = number(n[static_cast<std::size_t>(i)], path + "[" + std::to_string(i) + "]");
+    return v;
+  }
+  Eigen::Vector3d vec3(const YAML::Node& n, const std::string& path) const { return vector(n, path, 3); }
+  // A 3x3 matrix as [[..],[..],[..]], or its diagonal as [a, b, c].
+  Eigen::Matrix3d mat3(const YAML::Node& n, const std::string& path) const {
+    if (n.IsSequence() && n.size() == 3 && n[0].IsScalar()) return vec3(n, path).asDiagonal();
+    if (!n.IsSequence() || n.size() != 3)
+      fail(n, path, "expected a 3x3 matrix [[..],[..],[..]] or its diagonal [a, b, c]");
+    Eigen::Matrix3d m;
+    for (int i = 0; i < 3; ++i)
+      m.row(i) = vec3(n[static_cast<std::size_t>(i)], path + "[" + std::to_string(i) + "]");
+    return m;
+  }
+  static std::string join(const std::string& a, const std::string& b) { return a.empty() ? b : a + "." + b; }
+  const std::string& source() const { return source_; }
+
+ private:
+  std::string source_;
+};
+
+std::unique_ptr<control::Controller> read_controller(const Reader& rd, const YAML::Node& n) {
+  if (!n.IsDefined() || n.IsNull()) return std::make_unique<control::NoControl>();
+  rd.keys(n, "controller", {"type", "law", "Kp", "Kd", "sample_period_s"});
+  const std::string type = rd.choice(rd.required(n, "controller", "type"), "controller.type", {"none", "pd"});
+  if (type == "none") return std::make_unique<control::NoControl>();
+  const std::string law =
+      n["law"].IsDefined() ? rd.choice(n["law"], "controller.law", {"projection", "mapping"}) : "mapping";
+  const Eigen::Matrix3d Kp = rd.mat3(rd.required(n, "controller", "Kp"), "controller.Kp");
+  const Eigen::Matrix3d Kd = rd.mat3(rd.required(n, "controller", "Kd"), "controller.Kd");
+  const double period = rd.number_or(n, "controller", "sample_period_s", 0.0);
+  if (period < 0.0) rd.fail(n["sample_period_s"], "controller.sample_period_s", "must be >= 0");
+  return std::make_unique<control::PdController>(
+      Kp, Kd, law == "projection" ? control::MomentLaw::projection : control::MomentLaw::mapping, period);
+}
+
+}  // namespace
+
+LoadedScenario parse_scenario(const std::string& text, const std::string& source,
+                              const std::string& base_dir) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw Error(source + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
+  }
+  const Reader rd(source);
+  if (!root.IsDefined() || root.IsNull()) throw Error(source + ": the scenario file is empty");
+  rd.keys(root, "",
+          {"name", "epoch", "spacecraft", "orbit", "field", "attitude", "controller", "integrator",
+           "duration_s", "duration_orbits", "output_step_s", "settling", "gravity_gradient"});
+  LoadedScenario out;
+  out.source = source;
+  sim::Scenario& sc = out.scenario;
+  if (root["name"].IsDefined()) sc.name = rd.text(root["name"], "name");
+  {
+    const YAML::Node e = rd.required(root, "", "epoch");
+    try {
+      sc.epoch = Epoch::parse(rd.text(e, "epoch"));
+    } catch (const Error& err) {
+      rd.fail(e, "epoch", err.what());
+    }
+  }
+  // spacecraft
+  {
+    const YAML::Node s = rd.required(root, "", "spacecraft");
+    rd.keys(s, "spacecraft",
+            {"inertia_kgm2", "residual_dipole_Am2", "max_moment_Am2", "keep_moment_direction"});
+    const YAML::Node in = rd.required(s, "spacecraft", "inertia_kgm2");
+    try {
+      sc.spacecraft.inertia = Inertia(rd.mat3(in, "spacecraft.inertia_kgm2"), "spacecraft.inertia_kgm2");
+    } catch (const Error& err) {
+      if (std::string(err.what()).rfind(source, 0) == 0) throw;
+      rd.fail(in, "spacecraft.inertia_kgm2", err.what());
+    }
+    if (s["residual_dipole_Am2"].IsDefined()) {
+      sc.spacecraft.residual_dipole_Am2 = rd.vec3(s["residual_dipole_Am2"], "spacecraft.residual_dipole_Am2");
+    }
+    if (s["max_moment_Am2"].IsDefined()) {
+      const YAML::Node m = s["max_moment_Am2"];
+      sc.spacecraft.limits.max_Am2 =
+          m.IsScalar() ? Eigen::Vector3d::Constant(rd.positive(m, "spacecraft.max_moment_Am2"))
+                       : rd.vec3(m, "spacecraft.max_moment_Am2");
+      for (int i = 0; i < 3; ++i) {
+        if (!(sc.spacecraft.limits.max_Am2[i] > 0.0))
+          rd.fail(m, "spacecraft.max_moment_Am2", "limits must be positive");
+      }
+    }
+    if (s["keep_moment_direction"].IsDefined()) {
+      sc.spacecraft.limits.keep_direction =
+          rd.boolean(s["keep_moment_direction"], "spacecraft.keep_moment_direction");
+    }
+  }
+  // orbit
+  {
+    const YAML::Node o = rd.required(root, "", "orbit");
+    rd.keys(o, "orbit", {"elements", "state", "j2"});
+    if (o["j2"].IsDefined()) sc.j2 = rd.boolean(o["j2"], "orbit.j2");
+    if (o["elements"].IsDefined() == o["state"].IsDefined())
+      rd.fail(o, "orbit", "give either elements or state");
+    try {
+      if (o["elements"].IsDefined()) {
+        const YAML::Node e = o["elements"];
+        rd.keys(e, "orbit.elements", {"a_km", "e", "i_deg", "raan_deg", "argp_deg", "nu_deg"});
+        const orbit::Elements el{
+            rd.positive(rd.required(e, "orbit.elements", "a_km"), "orbit.elements.a_km") * 1e3,
+            rd.number(rd.required(e, "orbit.elements", "e"), "orbit.elements.e"),
+            rd.number(rd.required(e, "orbit.elements", "i_deg"), "orbit.elements.i_deg") * kDeg,
+            rd.number_or(e, "orbit.elements", "raan_deg", 0.0) * kDeg,
+            rd.number_or(e, "orbit.elements", "argp_deg", 0.0) * kDeg,
+            rd.number_or(e, "orbit.elements", "nu_deg", 0.0) * kDeg};
+        try {
+          orbit::validate(el);
+        } catch (const Error& err) {
+          rd.fail(e, "orbit.elements", err.what());
+        }
+        sc.orbit0 = orbit::to_state(el);
+      } else {
+        const YAML::Node s = o["state"];
+        rd.keys(s, "orbit.state", {"r_km", "v_kmps"});
+        sc.orbit0 = {rd.vec3(rd.required(s, "orbit.state", "r_km"), "orbit.state.r_km") * 1e3,
+                     rd.vec3(rd.required(s, "orbit.state", "v_kmps"), "orbit.state.v_kmps") * 1e3};
+        try {
+          orbit::validate(sc.orbit0);
+        } catch (const Error& err) {
+          rd.fail(s, "orbit.state", err.what());
+        }
+      }
+    } catch (const YAML::Exception& e) {
+      throw Error(source + ": orbit: " + e.what());
+    }
+  }
+  // field
+  {
+    const YAML::Node f = root["field"];
+    std::string model = field::default_model_name(sc.epoch.decimal_year());
+    std::string kind = "spherical_harmonic";
+    if (f.IsDefined()) {
+      rd.keys(f, "field", {"model", "degree", "kind", "extrapolate", "earth_rotation"});
+      if (f["model"].IsDefined()) model = rd.text(f["model"], "field.model");
+      if (f["kind"].IsDefined()) {
+        kind = rd.choice(f["kind"], "field.kind", {"spherical_harmonic", "tilted_dipole", "axial_dipole"});
+      }
+      if (f["degree"].IsDefined()) {
+        const double d = rd.number(f["degree"], "field.degree");
+        if (d < 1 || d != std::floor(d)) rd.fail(f["degree"], "field.degree", "must be a whole number >= 1");
+        sc.field.options.degree = static_cast<int>(d);
+      }
+      if (f["extrapolate"].IsDefined())
+        sc.field.options.extrapolate = rd.boolean(f["extrapolate"], "field.extrapolate");
+      if (f["earth_rotation"].IsDefined()) {
+        const YAML::Node er = f["earth_rotation"];
+        rd.keys(er, "field.earth_rotation", {"angle_at_epoch_deg", "rate_radps"});
+        if (er["angle_at_epoch_deg"].IsDefined()) {
+          sc.field.theta_g0_rad =
+              rd.number(er["angle_at_epoch_deg"], "field.earth_rotation.angle_at_epoch_deg") * kDeg;
+        }
+        sc.field.earth_rate_radps =
+            rd.number_or(er, "field.earth_rotation", "rate_radps", sc.field.earth_rate_radps);
+      }
+    }
+    std::string path = model;
+    if (model.find('/') != std::string::npos || model.find('.') != std::string::npos) {
+      const std::filesystem::path p(model);
+      if (p.is_relative()) path = (std::filesystem::path(base_dir) / p).string();
+    }
+    try {
+      auto m = std::make_shared<field::FieldModel>(field::load_model(path));
+      if (sc.field.options.degree > m->degree()) {
+        rd.fail(f["degree"], "field.degree",
+                "exceeds the degree " + std::to_string(m->degree()) + " of " + m->name());
+      }
+      m->check(sc.epoch.decimal_year(), m->reference_radius_m() * 1.1, sc.field.options);
+      if (kind == "tilted_dipole") {
+        sc.field.dipole = field::DipoleField::tilted(*m, sc.epoch.decimal_year(), sc.field.options);
+      } else if (kind == "axial_dipole") {
+        sc.field.dipole = field::DipoleField::axial(*m, sc.epoch.decimal_year(), sc.field.options);
+      }
+      sc.field.model = std::move(m);
+    } catch (const Error& err) {
+      if (std::string(err.what()).rfind(source, 0) == 0) throw;
+      rd.fail(f.IsDefined() ? f : root, "field", err.what());
+    }
+  }
+  // attitude
+  {
+    const YAML::Node a = root["attitude"];
+    if (a.IsDefined()) {
+      rd.keys(a, "attitude", {"q_bo", "w_radps", "w_frame"});
+      if (a["q_bo"].IsDefined()) {
+        const Eigen::Vector4d q = rd.vector(a["q_bo"], "attitude.q_bo", 4);
+        if (!(q.norm() > 1e-12)) rd.fail(a["q_bo"], "attitude.q_bo", "the quaternion is zero");
+        sc.q_bo0 = Quaternion(q).normalized();
+      }
+      if (a["w_radps"].IsDefined()) sc.w0_radps = rd.vec3(a["w_radps"], "attitude.w_radps");
+      if (a["w_frame"].IsDefined()) {
+        sc.w0_frame =
+            rd.choice(a["w_frame"], "attitude.w_frame", {"body_orbit", "body_inertial"}) == "body_orbit"
+                ? sim::RateFrame::body_orbit
+                : sim::RateFrame::body_inertial;
+      }
+    }
+  }
+  out.controller = read_controller(rd, root["controller"]);
+  // integrator
+  if (root["integrator"].IsDefined()) {
+    const YAML::Node in = root["integrator"];
+    rd.keys(in, "integrator", {"method", "step_s", "rtol", "atol", "max_step_s"});
+    if (in["method"].IsDefined()) {
+      const std::string m = rd.choice(in["method"], "integrator.method", {"rk4", "dopri5", "rkf78"});
+      sc.integrator.method = m == "rk4"      ? sim::Integrator::rk4
+                             : m == "dopri5" ? sim::Integrator::dopri5
+                                             : sim::Integrator::rkf78;
+    }
+    if (in["step_s"].IsDefined()) sc.integrator.step_s = rd.positive(in["step_s"], "integrator.step_s");
+    if (in["rtol"].IsDefined()) sc.integrator.rtol = rd.positive(in["rtol"], "integrator.rtol");
+    if (in["atol"].IsDefined()) sc.integrator.atol = rd.positive(in["atol"], "integrator.atol");
+    if (in["max_step_s"].IsDefined())
+      sc.integrator.max_step_s = rd.positive(in["max_step_s"], "integrator.max_step_s");
+  }
+  if (root["gravity_gradient"].IsDefined())
+    sc.gravity_gradient = rd.boolean(root["gravity_gradient"], "gravity_gradient");
+  // run
+  if (root["duration_s"].IsDefined() == root["duration_orbits"].IsDefined()) {
+    rd.fail(root, "duration_s", "give either duration_s or duration_orbits");
+  }
+  sc.duration_s = root["duration_s"].IsDefined()
+                      ? rd.positive(root["duration_s"], "duration_s")
+                      : rd.positive(root["duration_orbits"], "duration_orbits") *
+                            orbit::period_s(orbit::to_elements(sc.orbit0).a_m, sc.mu);
+  if (root["output_step_s"].IsDefined())
+    sc.output_step_s = rd.positive(root["output_step_s"], "output_step_s");
+  if (root["settling"].IsDefined()) {
+    const YAML::Node s = root["settling"];
+    rd.keys(s, "settling", {"angle_deg", "rate_degps", "hold_s", "stop"});
+    sc.settling.angle_rad = rd.positive(rd.required(s, "settling", "angle_deg"), "settling.angle_deg") * kDeg;
+    if (s["rate_degps"].IsDefined())
+      sc.settling.rate_radps = rd.positive(s["rate_degps"], "settling.rate_degps") * kDeg;
+    sc.settling.hold_s = rd.number_or(s, "settling", "hold_s", 0.0);
+    if (sc.settling.hold_s < 0.0) rd.fail(s["hold_s"], "settling.hold_s", "must be >= 0");
+    if (s["stop"].IsDefined()) sc.settling.stop = rd.boolean(s["stop"], "settling.stop");
+  }
+  return out;
+}
+
+LoadedScenario load_scenario(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw Error(path + ": cannot open the scenario file");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return parse_scenario(ss.str(), path, std::filesystem::path(path).parent_path().string());
+}
+
+}  // namespace magadcs::io

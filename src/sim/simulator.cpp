@@ -1,0 +1,369 @@
+#include "magadcs/sim/simulator.hpp"
+
+// GCC 12 warns -Wmaybe-uninitialized inside Boost.Odeint's stepper copy constructors (the
+// controlled steppers copy default-constructed error steppers whose buffers are resized before
+// use): a false positive in library code, silenced for this file only.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
+#include <Eigen/Geometry>
+#include <array>
+#include <boost/numeric/odeint.hpp>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "magadcs/error.hpp"
+#include "magadcs/orbit/orbital_frame.hpp"
+#include "magadcs/orbit/propagator.hpp"
+
+namespace magadcs::sim {
+namespace {
+
+namespace ode = boost::numeric::odeint;
+using X = std::array<double, 13>;  // q_bi (4), w_bi (3), r_eci (3), v_eci (3)
+constexpr double kSecondsPerYear = 365.25 * 86400.0;
+
+Quaternion q_of(const X& x) { return {x[0], x[1], x[2], x[3]}; }
+Eigen::Vector3d w_of(const X& x) { return {x[4], x[5], x[6]}; }
+Eigen::Vector3d r_of(const X& x) { return {x[7], x[8], x[9]}; }
+Eigen::Vector3d v_of(const X& x) { return {x[10], x[11], x[12]}; }
+
+// Rows o1, o2, o3 of the orbital frame in ECI (sec. 3.2.1): o3 nadir, o2 = -orbit normal.
+Eigen::Matrix3d orbital_frame(const Eigen::Vector3d& r, const Eigen::Vector3d& h) {
+  const Eigen::Vector3d o3 = -r.normalized();
+  const Eigen::Vector3d o2 = -h.normalized();
+  Eigen::Matrix3d R;
+  R.row(0) = o2.cross(o3);
+  R.row(1) = o2;
+  R.row(2) = o3;
+  return R;
+}
+
+struct Eval {
+  Eigen::Matrix3d R_bi, R_oi, R_bo;
+  Quaternion q_bi, q_bo;
+  Eigen::Vector3d w_bi, w_bo, B_i, B_o, B_b, M_cmd, M_app, g_gg, g_mag, a_grav;
+  double mu_r3;
+};
+
+class Plant {
+ public:
+  Plant(const Scenario& sc, control::Controller& ctrl, double theta0, double year0)
+      : sc_(sc),
+        ctrl_(ctrl),
+        continuous_(ctrl.sample_period_s() == 0.0),
+        limited_(
+            (sc.spacecraft.limits.max_Am2.array() > 0.0 && sc.spacecraft.limits.max_Am2.array().isFinite())
+                .any()),
+        theta0_(theta0),
+        year0_(year0) {}
+
+  Eigen::Vector3d field_eci(double t, const Eigen::Vector3d& r) {
+    if (t != trig_t_) {  // the Earth rotation angle (eq. 3.19), cached per time: RK stages share times
+      const double th = theta0_ + sc_.field.earth_rate_radps * t;
+      trig_c_ = std::cos(th);
+      trig_s_ = std::sin(th);
+      trig_t_ = t;
+    }
+    const double c = trig_c_, s = trig_s_;
+    const Eigen::Vector3d r_e(c * r.x() + s * r.y(), -s * r.x() + c * r.y(), r.z());  // ECI -> ECEF
+    const Eigen::Vector3d B_e =
+        sc_.field.dipole ? sc_.field.dipole->ecef(r_e)
+                         : sc_.field.model->ecef(year0_ + t / kSecondsPerYear, r_e, sc_.field.options);
+    return {c * B_e.x() - s * B_e.y(), s * B_e.x() + c * B_e.y(), B_e.z()};  // ECEF -> ECI
+  }
+
+  control::Measurement measurement(double t, const Eval& e, const X& x) {
+    control::Measurement m;
+    m.t_s = t;
+    m.q_bo = e.q_bo;
+    m.w_bo_radps = e.w_bo;
+    m.w_bi_radps = e.w_bi;
+    m.B_body_T = e.B_b;
+    if (ctrl_.needs_field_rate()) {
+      // what a magnetometer fixed in the body sees: R_bi dB_i/dt - w_bi x B_b, with dB_i/dt
+      // along the orbit by a central difference over +-0.5 s
+      const double h = 0.5;
+      const Eigen::Vector3d r = r_of(x), v = v_of(x);
+      const Eigen::Vector3d dBi = (field_eci(t + h, r + h * v) - field_eci(t - h, r - h * v)) / (2 * h);
+      m.dBdt_body_Tps = e.R_bi * dBi - e.w_bi.cross(e.B_b);
+    }
+    return m;
+  }
+
+  // Everything the right-hand side and the recorder need at (t, x). The attitude state is the
+  // inertial q_bi with w_bi (eq. 3.42), the formulation of the peers; q_bo follows from
+  // R_bo = R_bi R_oi^T.
+  void evaluate(double t, const X& x, Eval& e) {
+    ++rhs_;
+    e.q_bi = q_of(x);
+    const Eigen::Vector3d r = r_of(x), v = v_of(x);
+    const Eigen::Vector3d h = r.cross(v);
+    const double r2 = r.squaredNorm();
+    const double inv_r = 1.0 / std::sqrt(r2);
+    const double hn = h.norm();
+    e.mu_r3 = sc_.mu * inv_r * inv_r * inv_r;
+    e.w_bi = w_of(x);
+    e.R_bi = e.q_bi.matrix();  // eq. 3.24
+    // rows o1, o2, o3 of the orbital frame (sec. 3.2.1)
+    const Eigen::Vector3d o3 = -inv_r * r;
+    const Eigen::Vector3d o2 = -h / hn;
+    e.R_oi.row(0) = o2.cross(o3);
+    e.R_oi.row(1) = o2;
+    e.R_oi.row(2) = o3;
+    e.R_bo.noalias() = e.R_bi * e.R_oi.transpose();
+    e.q_bo = Quaternion::from_matrix(e.R_bo);
+    e.a_grav =
+        sc_.j2 ? orbit::gravity_accel_eci(r, true, sc_.mu) : Eigen::Vector3d(-e.mu_r3 * r);  // eq. 3.12
+    // angular velocity of the orbital frame in its own axes: (0, -|h|/r^2, 0) for two-body motion
+    // (eq. 5.15 with the true rate); with J2 the orbit plane turns too (orbit::w_oi_o_radps)
+    const Eigen::Vector3d w_oi_o = sc_.j2
+                                       ? orbit::w_oi_o_radps({r, v}, Eigen::Vector3d(e.a_grav + e.mu_r3 * r))
+                                       : Eigen::Vector3d(0.0, -hn / r2, 0.0);
+    e.w_bo = e.w_bi - e.R_bo * w_oi_o;  // eq. 3.29
+    e.B_i = field_eci(t, r);
+    e.B_o = e.R_oi * e.B_i;
+    e.B_b = e.R_bi * e.B_i;
+    e.M_cmd = continuous_ ? ctrl_.command(measurement(t, e, x)) : held_;
+    e.M_app = limited_ ? control::apply_limits(e.M_cmd, sc_.spacecraft.limits) : e.M_cmd;
+    const Eigen::Vector3d o3_b = e.R_bo.col(2);  // nadir in body axes
+    e.g_gg = sc_.gravity_gradient
+                 ? gravity_gradient_torque(sc_.spacecraft.inertia, o3_b, e.mu_r3)  // eq. 3.43
+                 : Eigen::Vector3d::Zero();
+    e.g_mag = magnetic_torque(e.M_app + sc_.spacecraft.residual_dipole_Am2, e.B_b);  // eq. 3.45
+  }
+
+  void operator()(const X& x, X& dx, double t) {
+    Eval e;
+    evaluate(t, x, e);
+    const Eigen::Vector4d qd = quaternion_rate({x[0], x[1], x[2], x[3]}, e.w_bi);  // eq. 3.42
+    const Eigen::Vector3d wd =
+        angular_acceleration(sc_.spacecraft.inertia, e.w_bi, e.g_gg + e.g_mag);  // eq. 5.2
+    for (int i = 0; i < 4; ++i) dx[static_cast<std::size_t>(i)] = qd[i];
+    for (int i = 0; i < 3; ++i) {
+      dx[static_cast<std::size_t>(4 + i)] = wd[i];
+      dx[static_cast<std::size_t>(7 + i)] = x[static_cast<std::size_t>(10 + i)];
+      dx[static_cast<std::size_t>(10 + i)] = e.a_grav[i];
+    }
+  }
+
+  void sample(double t, const X& x) {
+    Eval e;
+    evaluate(t, x, e);
+    held_ = ctrl_.command(measurement(t, e, x));
+  }
+  [[nodiscard]] bool continuous() const { return continuous_; }
+  [[nodiscard]] long rhs_evaluations() const { return rhs_; }
+
+ private:
+  const Scenario& sc_;
+  control::Controller& ctrl_;
+  bool continuous_;
+  bool limited_;
+  double theta0_;
+  double year0_;
+  Eigen::Vector3d held_ = Eigen::Vector3d::Zero();
+  long rhs_ = 0;
+  double trig_t_ = std::numeric_limits<double>::quiet_NaN();
+  double trig_c_ = 1.0;
+  double trig_s_ = 0.0;
+};
+
+void normalise(X& x) {
+  const double n = std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3]);
+  if (!std::isfinite(n) || n == 0.0)
+    throw Error("simulation diverged: the attitude quaternion is not finite");
+  for (int i = 0; i < 4; ++i) x[static_cast<std::size_t>(i)] /= n;
+}
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw Error("scenario: " + what);
+}
+
+void validate(const Scenario& sc) {
+  require(std::isfinite(sc.duration_s) && sc.duration_s > 0.0, "duration must be positive and finite");
+  require(std::isfinite(sc.output_step_s) && sc.output_step_s > 0.0,
+          "output step must be positive and finite");
+  require(std::isfinite(sc.integrator.step_s) && sc.integrator.step_s > 0.0,
+          "integrator step must be positive and finite");
+  require(sc.integrator.rtol > 0.0 && sc.integrator.atol > 0.0, "integrator tolerances must be positive");
+  require(sc.integrator.max_step_s > 0.0, "integrator max step must be positive");
+  require(sc.w0_radps.allFinite(), "initial angular velocity is not finite");
+  require(sc.spacecraft.residual_dipole_Am2.allFinite(), "residual dipole is not finite");
+  require(sc.field.dipole || sc.field.model, "no field model");
+  require(std::isfinite(sc.field.earth_rate_radps), "Earth rotation rate is not finite");
+  (void)sc.q_bo0.normalized();  // throws for a zero or non-finite quaternion
+  require(sc.mu > 0.0 && std::isfinite(sc.mu), "gravitational parameter must be positive");
+  orbit::validate(sc.orbit0);
+  // a bound orbit whose perigee clears the Earth (e < 1, a (1 - e) above the equatorial radius)
+  orbit::validate(orbit::to_elements(sc.orbit0, sc.mu));
+}
+
+Sample make_sample(double t, const Eval& e, const Inertia& I) {
+  (void)I;
+  Sample s;
+  s.t_s = t;
+  s.q_bo = e.q_bo;
+  s.q_bi = e.q_bi;
+  s.euler123_rad = euler123_from_matrix(e.R_bo);
+  s.w_bo_radps = e.w_bo;
+  s.w_bi_radps = e.w_bi;
+  s.B_body_T = e.B_b;
+  s.B_orbit_T = e.B_o;
+  s.M_cmd_Am2 = e.M_cmd;
+  s.M_applied_Am2 = e.M_app;
+  s.torque_gg_Nm = e.g_gg;
+  s.torque_mag_Nm = e.g_mag;
+  s.pointing_error_rad = e.q_bo.angle_rad();
+  return s;
+}
+
+}  // namespace
+
+Result simulate(const Scenario& sc, const control::Controller& controller) {
+  validate(sc);
+  const auto wall0 = std::chrono::steady_clock::now();
+  std::unique_ptr<control::Controller> ctrl = controller.clone();
+  ctrl->reset();
+  const double period = ctrl->sample_period_s();
+  require(std::isfinite(period) && period >= 0.0, "controller sample period must be >= 0");
+  const double theta0 = sc.field.theta_g0_rad ? *sc.field.theta_g0_rad : sc.epoch.gmst_rad();
+  Plant plant(sc, *ctrl, theta0, sc.epoch.decimal_year());
+
+  // Initial state: q_bi = q_bo q_oi (R_bi = R_bo R_oi), w_bi from eq. 3.29 if w0 is w_bo.
+  const Eigen::Vector3d r0 = sc.orbit0.r_eci_m, v0 = sc.orbit0.v_eci_mps;
+  const Eigen::Matrix3d R_oi0 = orbital_frame(r0, r0.cross(v0));
+  const Quaternion q_bo0 = sc.q_bo0.normalized();
+  const Quaternion q_bi0 = (q_bo0 * Quaternion::from_matrix(R_oi0)).normalized();
+  Eigen::Vector3d w_bi0 = sc.w0_radps;
+  if (sc.w0_frame == RateFrame::body_orbit)
+    w_bi0 += q_bo0.matrix() * R_oi0 * (r0.cross(v0) / r0.squaredNorm());
+  X x{q_bi0.coeffs()[0],
+      q_bi0.coeffs()[1],
+      q_bi0.coeffs()[2],
+      q_bi0.coeffs()[3],
+      w_bi0.x(),
+      w_bi0.y(),
+      w_bi0.z(),
+      r0.x(),
+      r0.y(),
+      r0.z(),
+      v0.x(),
+      v0.y(),
+      v0.z()};
+
+  Result res;
+  Summary& sum = res.summary;
+  const Inertia& I = sc.spacecraft.inertia;
+  auto kinetic = [&](const X& s) {
+    const Eigen::Vector3d w = w_of(s);
+    return 0.5 * w.dot(I.matrix() * w);
+  };
+  sum.initial_kinetic_energy_J = kinetic(x);
+
+  double t = 0.0;
+  if (!plant.continuous()) plant.sample(0.0, x);
+  std::optional<double> settle_start;
+  auto record = [&](double tt) {
+    Eval e;
+    plant.evaluate(tt, x, e);
+    res.history.push_back(make_sample(tt, e, I));
+    const Sample& s = res.history.back();
+    const double ok_angle = sc.settling.angle_rad;
+    if (ok_angle > 0.0) {
+      if (s.pointing_error_rad < ok_angle && s.w_bo_radps.norm() < sc.settling.rate_radps) {
+        if (!settle_start) settle_start = tt;
+        if (!sum.settling_time_s && tt - *settle_start >= sc.settling.hold_s)
+          sum.settling_time_s = *settle_start;
+      } else {
+        settle_start.reset();
+        sum.settling_time_s.reset();
+      }
+    }
+  };
+  record(0.0);
+
+  ode::runge_kutta4<X> rk4;
+  auto dopri = ode::make_controlled<ode::runge_kutta_dopri5<X>>(sc.integrator.atol, sc.integrator.rtol);
+  auto rkf = ode::make_controlled<ode::runge_kutta_fehlberg78<X>>(sc.integrator.atol, sc.integrator.rtol);
+  double dt_try = sc.integrator.step_s;
+  const double tend = sc.duration_s;
+  long out_k = 1;
+  long sample_k = 1;
+  const double eps = 1e-9;
+
+  auto advance = [&](double t_stop) {
+    while (t < t_stop - eps * std::max(1.0, std::abs(t_stop))) {
+      const double room = t_stop - t;
+      if (sc.integrator.method == Integrator::rk4) {
+        const double h = std::min(sc.integrator.step_s, room);
+        rk4.do_step(std::ref(plant), x, t, h);
+        t = (h == room) ? t_stop : t + h;
+        normalise(x);
+        ++sum.steps;
+        continue;
+      }
+      double dt = std::min({dt_try, room, sc.integrator.max_step_s});
+      const bool limited = dt == room;
+      ode::controlled_step_result r = sc.integrator.method == Integrator::dopri5
+                                          ? dopri.try_step(std::ref(plant), x, t, dt)
+                                          : rkf.try_step(std::ref(plant), x, t, dt);
+      if (r == ode::success) {
+        if (limited) t = t_stop;
+        normalise(x);
+        dopri.reset();  // the state was changed after the step: no first-same-as-last reuse
+        ++sum.steps;
+        if (!limited || dt > dt_try) dt_try = dt;
+      } else {
+        dt_try = dt;
+        if (dt_try < 1e-10) throw Error("simulation: step size underflow at t = " + std::to_string(t) + " s");
+      }
+    }
+  };
+
+  while (t < tend - eps) {
+    const double next_out = std::min(static_cast<double>(out_k) * sc.output_step_s, tend);
+    const double next_sample =
+        plant.continuous() ? std::numeric_limits<double>::infinity() : static_cast<double>(sample_k) * period;
+    const double t_stop = std::min(next_out, next_sample);
+    advance(t_stop);
+    t = t_stop;
+    if (!plant.continuous() && t >= next_sample - eps) {
+      plant.sample(t, x);
+      ++sample_k;
+      dopri.reset();
+    }
+    if (t >= next_out - eps) {
+      record(t);
+      ++out_k;
+      if (sc.settling.stop && sum.settling_time_s) {
+        sum.stopped_by_event = true;
+        break;
+      }
+    }
+  }
+
+  const Sample& last = res.history.back();
+  sum.final_time_s = last.t_s;
+  sum.final_error_rad = last.pointing_error_rad;
+  sum.final_rate_radps = last.w_bo_radps.norm();
+  sum.final_kinetic_energy_J = kinetic(x);
+  double sq = 0.0;
+  for (std::size_t i = 0; i < res.history.size(); ++i) {
+    const Eigen::Vector3d m = res.history[i].M_applied_Am2;
+    sum.peak_moment_Am2 = sum.peak_moment_Am2.cwiseMax(m.cwiseAbs());
+    sum.peak_moment_norm_Am2 = std::max(sum.peak_moment_norm_Am2, m.norm());
+    sq += m.squaredNorm();
+    if (i > 0) {
+      const double dt = res.history[i].t_s - res.history[i - 1].t_s;
+      sum.moment_squared_integral +=
+          0.5 * dt * (m.squaredNorm() + res.history[i - 1].M_applied_Am2.squaredNorm());
+    }
+  }
+  sum.rms_moment_norm_Am2 = std::sqrt(sq / static_cast<double>(res.history.size()));
+  sum.rhs_evaluations = plant.rhs_evaluations();
+  sum.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return res;
+}
+
+}  // namespace magadcs::sim

@@ -1,0 +1,115 @@
+// Scenario files: every example loads; every kind of bad input is an error naming the file,
+// the line and the key path.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <regex>
+
+#include "magadcs/error.hpp"
+#include "magadcs/io/scenario.hpp"
+#include "support.hpp"
+
+namespace magadcs::io {
+namespace {
+
+const std::string kGood = R"(name: t
+epoch: 1999-07-27T02:51:34.6
+spacecraft:
+  inertia_kgm2: [1, 1.4, 0.6]
+orbit:
+  elements: {a_km: 6764.44, e: 0.001, i_deg: 51.6}
+field:
+  model: thesis-b1
+attitude:
+  q_bo: [0, 0, 0, 1]
+  w_radps: [0, 0, 0]
+controller:
+  type: pd
+  Kp: [1.0e-4, 1.0e-4, 1.0e-4]
+  Kd: [5.0e-3, 5.0e-3, 5.0e-3]
+duration_s: 100
+)";
+
+// Replaces the first occurrence of `from` in kGood by `to`.
+std::string edit(const std::string& from, const std::string& to) {
+  std::string s = kGood;
+  const auto p = s.find(from);
+  EXPECT_NE(p, std::string::npos) << from;
+  return s.replace(p, from.size(), to);
+}
+
+void expect_error(const std::string& text, int line, const std::string& key, const std::string& cause) {
+  try {
+    (void)parse_scenario(text, "s.yaml");
+    ADD_FAILURE() << "no error for " << key;
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    const std::string where = "s.yaml:" + std::to_string(line) + ": " + key;
+    EXPECT_NE(m.find(where), std::string::npos) << "want '" << where << "' in: " << m;
+    EXPECT_NE(m.find(cause), std::string::npos) << "want '" << cause << "' in: " << m;
+  }
+}
+
+TEST(Scenario, GoodFileLoads) {
+  const LoadedScenario ls = parse_scenario(kGood, "s.yaml");
+  EXPECT_EQ(ls.scenario.name, "t");
+  EXPECT_EQ(ls.controller->name(), "pd");
+  EXPECT_DOUBLE_EQ(ls.scenario.duration_s, 100.0);
+  EXPECT_NEAR(ls.scenario.orbit0.r_eci_m.norm(), 6764.44e3 * (1 - 0.001), 1e-3);
+}
+
+TEST(Scenario, EveryExampleLoads) {
+  int n = 0;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(test::source_path("examples"))) {
+    if (e.path().extension() != ".yaml") continue;
+    EXPECT_NO_THROW((void)load_scenario(e.path().string())) << e.path();
+    ++n;
+  }
+  EXPECT_GE(n, 6);
+}
+
+TEST(Scenario, UnknownKeysWrongTypesMissingKeys) {
+  expect_error(edit("name: t", "name: t\ncolour: red"), 2, "colour", "unknown key");
+  expect_error(edit("  inertia_kgm2:", "  inertia_kg:"), 4, "spacecraft.inertia_kg", "unknown key");
+  expect_error(edit("duration_s: 100", "duration_s: long"), 16, "duration_s", "'long' is not a number");
+  expect_error(edit("  q_bo: [0, 0, 0, 1]", "  q_bo: [0, 0, 1]"), 10, "attitude.q_bo", "list of 4 numbers");
+  expect_error(edit("  type: pd", "  type: lqr"), 13, "controller.type", "'lqr' is not one of");
+  expect_error(edit("  Kd: [5.0e-3, 5.0e-3, 5.0e-3]\n", ""), 13, "controller.Kd", "required key is missing");
+  expect_error(edit("epoch: 1999-07-27T02:51:34.6\n", ""), 1, "epoch", "required key is missing");
+  expect_error(edit("epoch: 1999-07-27T02:51:34.6", "epoch: 1999-13-27"), 2, "epoch", "month");
+  expect_error(edit("  elements: {a_km: 6764.44, e: 0.001, i_deg: 51.6}", "  elements: 5"), 6,
+               "orbit.elements", "mapping");
+  expect_error(edit("  model: thesis-b1", "  model: igrf-99"), 8, "field", "unknown field model");
+  expect_error(edit("  model: thesis-b1", "  model: thesis-b1\n  degree: 11"), 9, "field.degree",
+               "exceeds the degree 10");
+  expect_error(edit("duration_s: 100", "duration_s: 100\nduration_orbits: 2"), 1, "duration_s", "either");
+  try {
+    (void)parse_scenario("a: [1, 2", "s.yaml");
+    ADD_FAILURE() << "no error for broken YAML";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("s.yaml:1: not valid YAML"), std::string::npos) << e.what();
+  }
+}
+
+// The physical checks of the API, reached through the file, each naming its key.
+TEST(Scenario, OutOfRangeValues) {
+  expect_error(edit("e: 0.001", "e: 1.2"), 6, "orbit.elements", "e");
+  expect_error(edit("a_km: 6764.44", "a_km: 6000"), 6, "orbit.elements", "perigee");
+  expect_error(edit("inertia_kgm2: [1, 1.4, 0.6]", "inertia_kgm2: [1, 1, 2.5]"), 4, "spacecraft.inertia_kgm2",
+               "triangle");
+  expect_error(edit("inertia_kgm2: [1, 1.4, 0.6]", "inertia_kgm2: [[1, 0.1, 0], [0, 1, 0], [0, 0, 1]]"), 4,
+               "spacecraft.inertia_kgm2", "symmetric");
+  expect_error(edit("inertia_kgm2: [1, 1.4, 0.6]", "inertia_kgm2: [1, -1.4, 0.6]"), 4,
+               "spacecraft.inertia_kgm2", "positive definite");
+  expect_error(edit("q_bo: [0, 0, 0, 1]", "q_bo: [0, 0, 0, 0]"), 10, "attitude.q_bo", "zero");
+  expect_error(edit("duration_s: 100", "duration_s: 0"), 16, "duration_s", "positive");
+  expect_error(edit("duration_s: 100", "duration_s: 100\nintegrator: {step_s: -1}"), 17, "integrator.step_s",
+               "positive");
+  expect_error(edit("duration_s: 100", "duration_s: 100\noutput_step_s: .nan"), 17, "output_step_s",
+               "finite");
+}
+
+TEST(Scenario, MissingFileIsAnError) { EXPECT_THROW((void)load_scenario("/nonexistent/s.yaml"), Error); }
+
+}  // namespace
+}  // namespace magadcs::io

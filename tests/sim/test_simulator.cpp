@@ -1,0 +1,191 @@
+// The nonlinear simulator against conservation laws and analytic solutions.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "magadcs/control/pd.hpp"
+#include "magadcs/error.hpp"
+#include "magadcs/field/loaders.hpp"
+#include "magadcs/orbit/elements.hpp"
+#include "magadcs/sim/simulator.hpp"
+
+namespace magadcs::sim {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+Scenario base_scenario() {
+  Scenario sc;
+  sc.epoch = Epoch::parse("1999-07-27T02:51:34.6");
+  sc.orbit0 = orbit::to_state({6764.44e3, 0.0, 51.6 * kDeg, 356.9 * kDeg, 0.0, 0.0});
+  field::CoefficientSet c = field::builtin_model("thesis-b1").coefficients_at(2000.0);
+  sc.field.dipole = field::DipoleField::tilted(c);
+  sc.spacecraft.inertia = Inertia::diagonal(1.0, 1.4, 0.6);
+  return sc;
+}
+
+// Torque-free motion (no gravity gradient, no control, no residual dipole) with a random full
+// inertia: the inertial angular momentum R_bi^T I w and the kinetic energy are constants.
+// Over 10 orbits with Runge-Kutta-Fehlberg 7(8) at rtol 1e-13: relative 1e-10 (the issue's
+// bound), and |q| = 1 to 1e-12 after renormalisation.
+TEST(Simulator, TorqueFreeInvariants) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const Eigen::Matrix3d Rp = Quaternion(u(rng), u(rng), u(rng), u(rng)).normalized().matrix();
+  const Eigen::Matrix3d I = Rp * Eigen::Vector3d(2.0, 3.0, 4.0).asDiagonal() * Rp.transpose();
+  Scenario sc = base_scenario();
+  sc.spacecraft.inertia = Inertia(I);
+  sc.gravity_gradient = false;
+  sc.w0_radps = Eigen::Vector3d(0.05, -0.08, 0.03);
+  sc.w0_frame = RateFrame::body_inertial;
+  sc.q_bo0 = Quaternion(0.2, -0.1, 0.3, 0.9).normalized();
+  sc.integrator.method = Integrator::rkf78;
+  sc.integrator.rtol = 1e-13;
+  sc.integrator.atol = 1e-15;
+  sc.duration_s = 10 * orbit::period_s(6764.44e3);
+  sc.output_step_s = 600.0;
+  const Result r = simulate(sc, control::NoControl());
+  ASSERT_GT(r.history.size(), 10u);
+  const auto momentum = [&](const Sample& s) {
+    return Eigen::Vector3d(s.q_bi.matrix().transpose() * I * s.w_bi_radps);
+  };
+  const auto energy = [&](const Sample& s) { return 0.5 * s.w_bi_radps.dot(I * s.w_bi_radps); };
+  const Eigen::Vector3d H0 = momentum(r.history.front());
+  const double T0 = energy(r.history.front());
+  double worst_h = 0, worst_t = 0, worst_q = 0;
+  for (const auto& s : r.history) {
+    worst_h = std::max(worst_h, (momentum(s) - H0).norm() / H0.norm());
+    worst_t = std::max(worst_t, std::abs(energy(s) - T0) / T0);
+    worst_q = std::max(worst_q, std::abs(s.q_bi.norm() - 1.0));
+  }
+  EXPECT_LT(worst_h, 1e-10);
+  EXPECT_LT(worst_t, 1e-10);
+  EXPECT_LT(worst_q, 1e-12);
+  std::cout << "[ measured ] torque-free, 10 orbits: |dH|/H " << worst_h << ", |dT|/T " << worst_t
+            << ", | |q|-1 | " << worst_q << ", " << r.summary.steps << " steps\n";
+}
+
+// Small pitch librations of a gravity-gradient-stable body (I1 > I3, eq. 5.18 with
+// sigma_2 = (I3 - I1)/I2 of eq. 5.19) oscillate at w_c sqrt(-3 sigma_2): within 0.5 %.
+TEST(Simulator, PitchLibrationFrequency) {
+  Scenario sc = base_scenario();
+  sc.q_bo0 = Quaternion::from_axis_angle({0, 1, 0}, 0.01);
+  sc.duration_s = 6 * orbit::period_s(6764.44e3);
+  sc.output_step_s = 5.0;
+  sc.integrator.method = Integrator::dopri5;
+  const Result r = simulate(sc, control::NoControl());
+  // zero crossings of the pitch angle, linearly interpolated
+  std::vector<double> up;
+  for (std::size_t i = 1; i < r.history.size(); ++i) {
+    const double a = r.history[i - 1].euler123_rad.y(), b = r.history[i].euler123_rad.y();
+    if (a < 0 && b >= 0)
+      up.push_back(r.history[i - 1].t_s + (r.history[i].t_s - r.history[i - 1].t_s) * a / (a - b));
+  }
+  ASSERT_GE(up.size(), 3u);
+  const double period = (up.back() - up.front()) / static_cast<double>(up.size() - 1);
+  const double wc = orbit::mean_motion_radps(6764.44e3);
+  const double sigma2 = (0.6 - 1.0) / 1.4;
+  const double want = 2 * M_PI / (wc * std::sqrt(-3 * sigma2));
+  EXPECT_NEAR(period / want, 1.0, 0.005);
+  std::cout << "[ measured ] pitch libration period " << period << " s, analytic " << want << " s\n";
+}
+
+// RK4 and the adaptive integrators agree on a controlled run (P-D law, mapping): one run is
+// the same work whatever the integrator, to 1e-6 rad in attitude after two orbits.
+TEST(Simulator, IntegratorsAgree) {
+  Scenario sc = base_scenario();
+  sc.q_bo0 = Quaternion(0.04963, 0.11436, 0.00138, 0.99220).normalized();  // eq. 6.1
+  sc.w0_radps = Eigen::Vector3d(3.1540e-3, 6.9167e-3, 1.2041e-3) * 0.01;
+  sc.duration_s = 2 * orbit::period_s(6764.44e3);
+  sc.output_step_s = 100.0;
+  const control::PdController pd(Eigen::Matrix3d::Identity() * 1e-4 * 1e4,
+                                 Eigen::Matrix3d::Identity() * 5e-3 * 1e4, control::MomentLaw::mapping);
+  Eigen::Vector4d q[3];
+  int k = 0;
+  for (Integrator m : {Integrator::rk4, Integrator::dopri5, Integrator::rkf78}) {
+    sc.integrator.method = m;
+    sc.integrator.step_s = 0.5;
+    const Result r = simulate(sc, pd);
+    q[k++] = r.history.back().q_bo.canonical().coeffs();
+  }
+  EXPECT_LT((q[0] - q[2]).norm(), 1e-6);
+  EXPECT_LT((q[1] - q[2]).norm(), 1e-6);
+}
+
+TEST(Simulator, BadScenariosAreErrors) {
+  const control::NoControl none;
+  Scenario sc = base_scenario();
+  sc.duration_s = 0.0;
+  EXPECT_THROW(simulate(sc, none), Error);
+  sc = base_scenario();
+  sc.output_step_s = -1.0;
+  EXPECT_THROW(simulate(sc, none), Error);
+  sc = base_scenario();
+  sc.integrator.step_s = 0.0;
+  EXPECT_THROW(simulate(sc, none), Error);
+  sc = base_scenario();
+  sc.q_bo0 = Quaternion(0, 0, 0, 0);
+  EXPECT_THROW(simulate(sc, none), Error);
+  sc = base_scenario();
+  sc.orbit0.r_eci_m = Eigen::Vector3d(6000e3, 0, 0);  // inside the Earth
+  EXPECT_THROW(simulate(sc, none), Error);
+  sc = base_scenario();
+  sc.w0_radps = Eigen::Vector3d(NAN, 0, 0);
+  EXPECT_THROW(simulate(sc, none), Error);
+  sc = base_scenario();
+  sc.field.dipole.reset();
+  EXPECT_THROW(simulate(sc, none), Error);
+}
+
+}  // namespace
+}  // namespace magadcs::sim
+
+namespace magadcs::sim {
+namespace {
+
+// The problem stated in shared/peers/octave_sim.m (and scipy_sim.py): circular 380 km orbit at
+// 51.6 deg, the thesis's tilted dipole (30115 nT, 169.54 deg, 108.43 deg) turning at
+// 7.2921152e-5 rad/s from Greenwich angle 0, P-D mapping law Kp = 1e-4, Kd = 5e-3.
+Scenario peer_problem() {
+  Scenario sc;
+  sc.epoch = Epoch::parse("2000-01-01T00:00:00");
+  sc.spacecraft.inertia = Inertia::diagonal(1.0, 1.4, 0.6);
+  sc.orbit0 = orbit::to_state({6378137.0 + 380e3, 0.0, 51.6 * kDeg, 0.0, 0.0, 0.0}, 3.986004418e14);
+  sc.mu = 3.986004418e14;
+  sc.field.dipole = field::DipoleField::from_parameters(30115e-9, 169.54 * kDeg, 108.43 * kDeg, 6371.2e3);
+  sc.field.theta_g0_rad = 0.0;
+  sc.field.earth_rate_radps = 7.2921152e-5;
+  sc.q_bo0 = Quaternion::from_axis_angle({1, 1, 1}, 30 * kDeg);
+  sc.w0_radps = Eigen::Vector3d(0.02, -0.02, 0.01);
+  sc.w0_frame = RateFrame::body_orbit;
+  sc.integrator.method = Integrator::rk4;
+  sc.integrator.step_s = 1.0;
+  sc.duration_s = 86400.0;
+  sc.output_step_s = 86400.0;
+  return sc;
+}
+
+// Against scipy's RK4 (h = 1 s) on the same problem over one day, as shared/peers/README.md
+// prints it (Hamilton, scalar first, body -> inertial, not renormalised; renormalising does not
+// change an RK4 trajectory since dq/dt is linear in q): 1e-8 in q and in w (rad/s), the issue's
+// bound, which shows that it is the same computation.
+TEST(Simulator, PeerProblemMatchesScipyRk4) {
+  const Scenario sc = peer_problem();
+  const control::PdController pd(Eigen::Matrix3d::Identity() * 1e-4, Eigen::Matrix3d::Identity() * 5e-3,
+                                 control::MomentLaw::mapping);
+  const Result r = simulate(sc, pd);
+  const Eigen::Vector4d peer_q(-0.750968115688, 0.198147174161, 0.407812035537, -0.480076983603);
+  const Eigen::Vector3d peer_w(-1.770781989233e-03, -2.385015155011e-02, -2.030908760606e-02);
+  const Quaternion q = Quaternion::from_hamilton(peer_q.normalized());
+  const Sample& s = r.history.back();
+  ASSERT_NEAR(s.t_s, 86400.0, 1e-9);
+  const double dq = std::min((s.q_bi.coeffs() - q.coeffs()).norm(), (s.q_bi.coeffs() + q.coeffs()).norm());
+  EXPECT_LT(dq, 1e-8);
+  EXPECT_LT((s.w_bi_radps - peer_w).norm(), 1e-8);
+  std::cout << "[ measured ] peer problem, RK4 1 s, one day: |dq| " << dq << ", |dw| "
+            << (s.w_bi_radps - peer_w).norm() << " rad/s, wall " << r.summary.wall_time_s << " s\n";
+}
+
+}  // namespace
+}  // namespace magadcs::sim
