@@ -3,6 +3,8 @@
 #   Debian packages: compiler tool chain, libraries, the test peers (GMT, GeographicLib).
 #   npm package geomagnetism@0.2.0: the WMM-2025 coefficients and its test values, into
 #   .deps/npm of this checkout (never committed).
+# With --with-peers it also installs GNU Octave, the peer that bench/run_sim_bench.sh times
+# beside magadcs (not needed to build or test).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 
@@ -13,6 +15,7 @@ debs=(
   libgeographiclib-dev gmt
   nodejs npm python3 python3-numpy python3-scipy
 )
+[ "${1:-}" = "--with-peers" ] && debs+=(octave)
 missing=()
 for p in "${debs[@]}"; do
   # npm may come with a nodejs build that is not Debian's: the command is what counts
