@@ -16,7 +16,8 @@ add_executable(magadcs_tests
   attitude/test_dynamics.cpp
   sim/test_simulator.cpp
   sim/test_reference_scipy.cpp
-  io/test_scenario.cpp)
+  io/test_scenario.cpp
+  control/test_control.cpp)
 target_include_directories(magadcs_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(magadcs_tests PRIVATE magadcs magadcs_options GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(magadcs_tests PRIVATE
