@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 #include <string>
 
@@ -15,6 +16,8 @@ namespace magadcs::orbit {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Angle difference reduced to (-pi, pi].
 double dang(double a, double b) { return std::remainder(a - b, 2.0 * M_PI); }
@@ -276,37 +279,37 @@ TEST(OrbitBadInput, PerigeeInsideTheEarth) {
 
 TEST(OrbitBadInput, NanElement) {
   Elements el = kGood;
-  el.i_rad = NAN;
+  el.i_rad = kNaN;
   expect_error_naming([&] { validate(el); }, "i_rad");
   el = kGood;
-  el.a_m = NAN;
+  el.a_m = kNaN;
   expect_error_naming([&] { (void)to_state(el); }, "a_m");
 }
 
 TEST(OrbitBadInput, InfiniteElement) {
   Elements el = kGood;
-  el.nu_rad = INFINITY;
+  el.nu_rad = kInf;
   expect_error_naming([&] { validate(el); }, "nu_rad = inf");
   el = kGood;
-  el.raan_rad = -INFINITY;
+  el.raan_rad = -kInf;
   expect_error_naming([&] { (void)to_state(el); }, "raan_rad");
 }
 
 TEST(OrbitBadInput, NanState) {
   State s = to_state(kGood);
-  s.r_eci_m.y() = NAN;
+  s.r_eci_m.y() = kNaN;
   expect_error_naming([&] { (void)to_elements(s); }, "r_eci_m");
   s = to_state(kGood);
-  s.v_eci_mps.z() = NAN;
+  s.v_eci_mps.z() = kNaN;
   expect_error_naming([&] { validate(s); }, "v_eci_mps");
 }
 
 TEST(OrbitBadInput, InfiniteState) {
   State s = to_state(kGood);
-  s.v_eci_mps.x() = INFINITY;
+  s.v_eci_mps.x() = kInf;
   expect_error_naming([&] { (void)to_elements(s); }, "v_eci_mps");
   s = to_state(kGood);
-  s.r_eci_m.x() = -INFINITY;
+  s.r_eci_m.x() = -kInf;
   expect_error_naming([&] { validate(s); }, "r_eci_m");
 }
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <vector>
 
 #include "magadcs/error.hpp"
@@ -14,6 +15,8 @@ namespace magadcs::orbit {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 const std::vector<double> kEccentricities = {0.0, 1e-8, 0.001, 0.5, 0.9, 0.99, 0.999};
 
 // A grid of M over [-2pi, 4pi]: 6001 even points, and the hard places for a solver: near the
@@ -123,7 +126,7 @@ TEST(KeplerSolver, AnomalyLandmarks) {
 }
 
 TEST(KeplerSolver, BadEccentricityOrAngle) {
-  for (double e : {1.0, 1.5, -0.1, std::nan("")}) {
+  for (double e : {1.0, 1.5, -0.1, kNaN}) {
     try {
       (void)solve_kepler(1.0, e);
       ADD_FAILURE() << "no error for e = " << e;
@@ -132,12 +135,12 @@ TEST(KeplerSolver, BadEccentricityOrAngle) {
     }
   }
   try {
-    (void)solve_kepler(INFINITY, 0.1);
+    (void)solve_kepler(kInf, 0.1);
     ADD_FAILURE();
   } catch (const Error& err) {
     EXPECT_NE(std::string(err.what()).find("mean anomaly"), std::string::npos) << err.what();
   }
-  EXPECT_THROW((void)mean_from_true(NAN, 0.1), Error);
+  EXPECT_THROW((void)mean_from_true(kNaN, 0.1), Error);
 }
 
 // Kepler's third law (eq. 3.16) on Curtis, Orbital Mechanics for Engineering Students, 3rd ed.
@@ -211,7 +214,7 @@ TEST(KeplerOrbit, ConstructorValidates) {
   el.a_m = 6000e3;
   EXPECT_THROW(KeplerOrbit{el}, Error);
   EXPECT_THROW(KeplerOrbit(hokiesat(0.001), -1.0), Error);
-  EXPECT_THROW((void)KeplerOrbit(hokiesat(0.001)).state(NAN), Error);
+  EXPECT_THROW((void)KeplerOrbit(hokiesat(0.001)).state(kNaN), Error);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 #include <string>
 
@@ -23,6 +24,7 @@ namespace magadcs::orbit {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::vector<Elements> random_elements(int n) {
   std::mt19937_64 rng(3022);
@@ -174,7 +176,7 @@ TEST(OrbitBadInput, OrbitalFrameNeedsAnOrbitPlane) {
   }
   const State origin{Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 7000, 0)};
   EXPECT_THROW((void)w_oi_o_radps(origin), Error);
-  const State nan{Eigen::Vector3d(NAN, 0, 0), Eigen::Vector3d(0, 7000, 0)};
+  const State nan{Eigen::Vector3d(kNaN, 0, 0), Eigen::Vector3d(0, 7000, 0)};
   EXPECT_THROW((void)R_oi(nan), Error);
 }
 
@@ -197,7 +199,7 @@ TEST(OrbitEarthRotation, AngleAndRate) {
   EXPECT_NEAR(
       std::remainder(earth_rotation_angle_rad(e, 86164.0905) - earth_rotation_angle_rad(e, 0.0), 2 * M_PI),
       0.0, 1e-8);
-  EXPECT_THROW((void)earth_rotation_angle_rad(e, NAN), Error);
+  EXPECT_THROW((void)earth_rotation_angle_rad(e, kNaN), Error);
 }
 
 // The ECEF velocity is the time derivative of the ECEF position along an orbit: central

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,8 @@ namespace magadcs::orbit {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::vector<double> sample_times(double span_s, int n) {
   std::vector<double> t;
@@ -150,8 +153,8 @@ TEST(Propagator, GravityIsTheGradientOfThePotential) {
 // A 10-orbit J2 run of the HokieSat orbit (thesis sec. 6.1.1), osculating elements 100 times
 // an orbit.
 struct J2Run {
-  Elements el0;
-  double T;
+  Elements el0{};
+  double T = 0.0;
   std::vector<double> t;
   std::vector<State> s;
 };
@@ -233,7 +236,7 @@ TEST(PropagatorJ2, EnergyWithJ2PotentialIsConserved) {
 TEST(OrbitBadInput, PropagateRejectsBadStateAndTime) {
   const State good = to_state({7000e3, 0.01, 1.0, 0.0, 0.0, 0.0});
   State s = good;
-  s.r_eci_m.x() = NAN;
+  s.r_eci_m.x() = kNaN;
   EXPECT_THROW((void)propagate(s, 10.0), Error);
   s = good;
   s.r_eci_m.setZero();
@@ -244,7 +247,7 @@ TEST(OrbitBadInput, PropagateRejectsBadStateAndTime) {
     EXPECT_NE(std::string(e.what()).find("r_eci_m"), std::string::npos) << e.what();
   }
   try {
-    (void)propagate(good, INFINITY);
+    (void)propagate(good, kInf);
     ADD_FAILURE();
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("time"), std::string::npos) << e.what();
