@@ -658,27 +658,39 @@ SphericalField FieldModel::spherical(double year, const Geocentric& p, const Eva
   return {b[0], b[1], b[2]};
 }
 
-Eigen::Vector3d FieldModel::ecef(double year, const Eigen::Vector3d& r_ecef_m, const EvalOptions& opt) const {
+void FieldModel::synthesize_ecef(double year, const Eigen::Vector3d& r_ecef_m, const EvalOptions& opt,
+                                 double b[3], double* db, double pt[5]) const {
   check_radius(r_ecef_m.norm(), opt);
   double tau = 0.0;
   const Segment& s = segment_for(year, opt, tau);
   const int nd = degree_for(opt);
   const Point P = point_from_ecef(r_ecef_m, spec_.reference_radius_m);
+  if (db != nullptr) {
+    synthesize_point<true>(make_tables(rec_, cmm_, offset_), s.c.data(), tau, nd, P, b, db);
+  } else {
+    synthesize_point<false>(make_tables(rec_, cmm_, offset_), s.c.data(), tau, nd, P, b, nullptr);
+  }
+  pt[0] = P.rho;
+  pt[1] = P.t;
+  pt[2] = P.u;
+  pt[3] = P.cp;
+  pt[4] = P.sp;
+}
+
+Eigen::Vector3d FieldModel::ecef(double year, const Eigen::Vector3d& r_ecef_m, const EvalOptions& opt) const {
   double b[3];
-  synthesize_point<false>(make_tables(rec_, cmm_, offset_), s.c.data(), tau, nd, P, b, nullptr);
-  return spherical_to_ecef(b, P);
+  double pt[5];
+  synthesize_ecef(year, r_ecef_m, opt, b, nullptr, pt);
+  return spherical_to_ecef(b, {pt[0], pt[1], pt[2], pt[3], pt[4]});
 }
 
 FieldAndRate FieldModel::ecef_with_rate(double year, const Eigen::Vector3d& r_ecef_m,
                                         const EvalOptions& opt) const {
-  check_radius(r_ecef_m.norm(), opt);
-  double tau = 0.0;
-  const Segment& s = segment_for(year, opt, tau);
-  const int nd = degree_for(opt);
-  const Point P = point_from_ecef(r_ecef_m, spec_.reference_radius_m);
   double b[3];
   double db[3];
-  synthesize_point<true>(make_tables(rec_, cmm_, offset_), s.c.data(), tau, nd, P, b, db);
+  double pt[5];
+  synthesize_ecef(year, r_ecef_m, opt, b, db, pt);
+  const Point P{pt[0], pt[1], pt[2], pt[3], pt[4]};
   return {spherical_to_ecef(b, P), spherical_to_ecef(db, P) / kSecondsPerModelYear};
 }
 
@@ -691,13 +703,10 @@ Eigen::Vector3d FieldModel::eci(double year, const Eigen::Vector3d& r_eci_m, dou
 MagneticElements FieldModel::geodetic(double year, const Geodetic& p, const EvalOptions& opt,
                                       const Ellipsoid& e) const {
   const Eigen::Vector3d r = geodetic_to_ecef(p, e);
-  check_radius(r.norm(), opt);
-  double tau = 0.0;
-  const Segment& s = segment_for(year, opt, tau);
-  const int nd = degree_for(opt);
-  const Point P = point_from_ecef(r, spec_.reference_radius_m);
   double b[3];
-  synthesize_point<false>(make_tables(rec_, cmm_, offset_), s.c.data(), tau, nd, P, b, nullptr);
+  double pt[5];
+  synthesize_ecef(year, r, opt, b, nullptr, pt);
+  const Point P{pt[0], pt[1], pt[2], pt[3], pt[4]};
   // epsilon = lambda - delta (eq. 2.23), delta the geocentric latitude: cos(delta) = u, sin = t.
   const double cl = std::cos(p.lat_rad);
   const double sl = std::sin(p.lat_rad);

@@ -99,6 +99,10 @@ class FieldModel {
   const Segment& segment_for(double year, const EvalOptions& opt, double& tau) const;
   int degree_for(const EvalOptions& opt) const;
   void check_radius(double r_m, const EvalOptions& opt) const;
+  // The checks and the synthesis shared by the single-point paths: b = (B_r, B_theta, B_phi),
+  // db their yearly rates when not null, pt = (a/r, cos theta, sin theta, cos phi, sin phi).
+  void synthesize_ecef(double year, const Eigen::Vector3d& r_ecef_m, const EvalOptions& opt, double b[3],
+                       double* db, double pt[5]) const;
 
   ModelSpec spec_;
   int degree_ = 0;
