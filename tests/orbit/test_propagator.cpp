@@ -171,46 +171,58 @@ J2Run j2_run(double i_deg) {
 }
 
 // Secular nodal regression dOmega/dt = -(3/2) n J2 (Re/p)^2 cos i, the classical first-order
-// rate (e.g. Vallado 4th ed., ch. 9; Curtis 3rd ed., ch. 4, effects of the Earth's oblateness). The
-// osculating RAAN also carries short-period terms of relative size ~J2 (Re/p)^2 ~ 1e-3 at twice the orbital
-// frequency, and the initial osculating elements differ from the mean elements the theory wants by O(J2):
-// both are 1e-3-level, so the drift over 10 orbits, fitted by least squares (and end to end), is within 2 %
-// of the theory. Checked at 51.6 deg (HokieSat), 28.5 deg and retrograde 98 deg (drift eastward).
+// rate (e.g. Vallado 4th ed., ch. 9; Curtis 3rd ed., ch. 4, effects of the Earth's oblateness).
+// The osculating RAAN also carries short-period terms (twice the orbital frequency, amplitude
+// measured 0.03 deg against a 3.2 deg drift over the 10 orbits at 51.6 deg, ~1 %), and the
+// initial osculating elements that go into the formula differ from the mean elements the theory
+// is written for by O(J2 (Re/p)^2) ~ 1e-3: together they leave a few tenths of a percent
+// (measured +0.13..+0.45 %), inside the 2 % bound for both the least-squares slope and the end
+// to end drift. Checked at 51.6 deg (HokieSat), 28.5 deg and 98 deg (retrograde: eastward).
 TEST(PropagatorJ2, RaanDriftMatchesSecularTheory) {
   for (double i_deg : {51.6, 28.5, 98.0}) {
     const J2Run run = j2_run(i_deg);
     const double n = mean_motion_radps(run.el0.a_m);
     const double p = run.el0.a_m * (1 - run.el0.e * run.el0.e);
     const double rate = -1.5 * n * kJ2 * std::pow(kEarthEquatorialRadius_m / p, 2) * std::cos(run.el0.i_rad);
-    // least-squares slope of the unwrapped osculating RAAN
-    double st = 0, so = 0, stt = 0, sto = 0, last = run.el0.raan_rad, unwrapped = last;
-    const double N = static_cast<double>(run.t.size());
+    // least-squares line through the unwrapped osculating RAAN
+    std::vector<double> raan(run.t.size());
+    double last = run.el0.raan_rad, unwrapped = last;
     for (std::size_t k = 0; k < run.t.size(); ++k) {
-      const double raan = to_elements(run.s[k]).raan_rad;
-      unwrapped += std::remainder(raan - last, 2.0 * M_PI);
-      last = raan;
-      st += run.t[k];
-      so += unwrapped;
-      stt += run.t[k] * run.t[k];
-      sto += run.t[k] * unwrapped;
+      const double now = to_elements(run.s[k]).raan_rad;
+      unwrapped += std::remainder(now - last, 2.0 * M_PI);
+      last = now;
+      raan[k] = unwrapped;
     }
+    double st = 0, so = 0, stt = 0, sto = 0;
+    for (std::size_t k = 0; k < run.t.size(); ++k) {
+      st += run.t[k];
+      so += raan[k];
+      stt += run.t[k] * run.t[k];
+      sto += run.t[k] * raan[k];
+    }
+    const double N = static_cast<double>(run.t.size());
     const double fit = (N * sto - st * so) / (N * stt - st * st);
-    const double end_to_end = (unwrapped - run.el0.raan_rad) / run.t.back();
+    const double intercept = (so - fit * st) / N;
+    double wobble = 0.0;  // the short-period part: distance from the line
+    for (std::size_t k = 0; k < run.t.size(); ++k) {
+      wobble = std::max(wobble, std::abs(raan[k] - intercept - fit * run.t[k]));
+    }
+    const double end_to_end = (raan.back() - raan.front()) / run.t.back();
     EXPECT_NEAR(fit / rate, 1.0, 0.02) << i_deg;
     EXPECT_NEAR(end_to_end / rate, 1.0, 0.02) << i_deg;
     std::printf(
         "[ measured ] i = %.1f deg: dRAAN/dt theory %.6g deg/day, fitted %.6g (%+.3f %%), end to end %.6g "
-        "(%+.3f "
-        "%%)\n",
+        "(%+.3f %%); "
+        "drift over 10 orbits %.4f deg, short-period wobble %.2g deg\n",
         i_deg, rate / kDeg * 86400, fit / kDeg * 86400, (fit / rate - 1) * 100, end_to_end / kDeg * 86400,
-        (end_to_end / rate - 1) * 100);
+        (end_to_end / rate - 1) * 100, fit * run.t.back() / kDeg, wobble / kDeg);
   }
 }
 
 // The energy with the J2 potential is an invariant of the J2 equations: RKF78 at rtol 1e-12
 // holds it to ~1e-13; bound 1e-10 relative (the brief's). The two-body energy alone is not
-// conserved: it oscillates at the 1e-4 level (J2 (Re/r)^2 ~ 1e-3 of the potential), which shows
-// the invariant test has teeth.
+// conserved: it varies at the 1e-3 level (J2 (Re/r)^2 ~ 1e-3 of the potential), which shows the
+// invariant test has teeth.
 TEST(PropagatorJ2, EnergyWithJ2PotentialIsConserved) {
   const J2Run run = j2_run(51.6);
   const double e0 = specific_energy_m2ps2(run.s[0], true);
