@@ -3,7 +3,9 @@
 // The Earth rotation angle used here is Greenwich mean sidereal time theta_g (thesis sec.
 // 3.1.2), evaluated by ERFA at each instant (Epoch::gmst_rad, IAU 2006) rather than by the
 // linear law theta_g = theta_g0 + w_E (t - t0) (eq. 3.19), which it equals to first order.
-// ECEF is ECI turned about z by theta_g (thesis eq. 2.25-2.27, field::eci_to_ecef).
+// ECEF is ECI turned about z by theta_g (thesis eq. 2.25-2.27, field::eci_to_ecef). With GMST
+// as theta_g, ECI is the frame of the mean equator and equinox of date (not J2000/GCRF: 0.36 deg
+// of precession by 2026); nutation and polar motion are not applied.
 #pragma once
 
 #include <Eigen/Core>
