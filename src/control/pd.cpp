@@ -7,7 +7,9 @@
 namespace magadcs::control {
 
 Eigen::Vector3d attitude_error(const Quaternion& q_bo) {
-  const Quaternion q = q_bo.normalized();
+  const double n2 = q_bo.coeffs().squaredNorm();
+  // unit already (the simulator's q_bo is) to rounding: skip the square root
+  const Quaternion q = std::abs(n2 - 1.0) < 1e-14 ? q_bo : q_bo.normalized();
   return (q.scalar() < 0.0 ? -2.0 : 2.0) * q.vec();
 }
 

@@ -63,12 +63,13 @@ DipoleField DipoleField::from_parameters(double H0_T, double coelevation_rad, do
 }
 
 Eigen::Vector3d DipoleField::ecef(const Eigen::Vector3d& r) const {
-  const double R = r.norm();
-  if (!std::isfinite(R)) throw Error("dipole field: position is not finite");
-  if (R < kCoreRadius_m) throw Error("dipole field: radius is inside the Earth's core (3485 km)");
-  const Eigen::Vector3d rh = r / R;
-  // eq. 2.46
-  return k_ / (R * R * R) * (3.0 * p_.m_hat_ecef.dot(rh) * rh - p_.m_hat_ecef);
+  const double R2 = r.squaredNorm();
+  if (!std::isfinite(R2)) throw Error("dipole field: position is not finite");
+  if (R2 < kCoreRadius_m * kCoreRadius_m) throw Error("dipole field: radius is inside the Earth's core (3485 km)");
+  const double inv_R = 1.0 / std::sqrt(R2);
+  const double k = k_ * inv_R * inv_R * inv_R;
+  // eq. 2.46: (a^3 H0 / R^3) [3 (m . R^) R^ - m], with R^ = R / |R|
+  return k * ((3.0 * p_.m_hat_ecef.dot(r) * inv_R * inv_R) * r - p_.m_hat_ecef);
 }
 
 Eigen::Vector3d DipoleField::eci(const Eigen::Vector3d& r_eci, double theta_g) const {
