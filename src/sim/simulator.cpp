@@ -28,17 +28,6 @@ Eigen::Vector3d w_of(const X& x) { return {x[4], x[5], x[6]}; }
 Eigen::Vector3d r_of(const X& x) { return {x[7], x[8], x[9]}; }
 Eigen::Vector3d v_of(const X& x) { return {x[10], x[11], x[12]}; }
 
-// Rows o1, o2, o3 of the orbital frame in ECI (sec. 3.2.1): o3 nadir, o2 = -orbit normal.
-Eigen::Matrix3d orbital_frame(const Eigen::Vector3d& r, const Eigen::Vector3d& h) {
-  const Eigen::Vector3d o3 = -r.normalized();
-  const Eigen::Vector3d o2 = -h.normalized();
-  Eigen::Matrix3d R;
-  R.row(0) = o2.cross(o3);
-  R.row(1) = o2;
-  R.row(2) = o3;
-  return R;
-}
-
 struct Eval {
   Eigen::Matrix3d R_bi, R_oi, R_bo;
   Quaternion q_bi, q_bo;
@@ -105,7 +94,7 @@ class Plant {
     e.mu_r3 = sc_.mu * inv_r * inv_r * inv_r;
     e.w_bi = w_of(x);
     e.R_bi = e.q_bi.matrix();  // eq. 3.24
-    // rows o1, o2, o3 of the orbital frame (sec. 3.2.1)
+    // rows o1, o2, o3 of the orbital frame (sec. 3.2.1), as orbit::R_oi, inline on this hot path
     const Eigen::Vector3d o3 = -inv_r * r;
     const Eigen::Vector3d o2 = -h / hn;
     e.R_oi.row(0) = o2.cross(o3);
@@ -199,8 +188,7 @@ void validate(const Scenario& sc) {
   orbit::validate(orbit::to_elements(sc.orbit0, sc.mu));
 }
 
-Sample make_sample(double t, const Eval& e, const Inertia& I) {
-  (void)I;
+Sample make_sample(double t, const Eval& e) {
   Sample s;
   s.t_s = t;
   s.q_bo = e.q_bo;
@@ -232,7 +220,7 @@ Result simulate(const Scenario& sc, const control::Controller& controller) {
 
   // Initial state: q_bi = q_bo q_oi (R_bi = R_bo R_oi), w_bi from eq. 3.29 if w0 is w_bo.
   const Eigen::Vector3d r0 = sc.orbit0.r_eci_m, v0 = sc.orbit0.v_eci_mps;
-  const Eigen::Matrix3d R_oi0 = orbital_frame(r0, r0.cross(v0));
+  const Eigen::Matrix3d R_oi0 = orbit::R_oi(sc.orbit0);
   const Quaternion q_bo0 = sc.q_bo0.normalized();
   const Quaternion q_bi0 = (q_bo0 * Quaternion::from_matrix(R_oi0)).normalized();
   Eigen::Vector3d w_bi0 = sc.w0_radps;
@@ -267,7 +255,7 @@ Result simulate(const Scenario& sc, const control::Controller& controller) {
   auto record = [&](double tt) {
     Eval e;
     plant.evaluate(tt, x, e);
-    res.history.push_back(make_sample(tt, e, I));
+    res.history.push_back(make_sample(tt, e));
     const Sample& s = res.history.back();
     const double ok_angle = sc.settling.angle_rad;
     if (ok_angle > 0.0) {
