@@ -19,7 +19,7 @@ Inertia::Inertia(const Eigen::Matrix3d& I, const std::string& what) : I_(I) {
   }
   const Eigen::Matrix3d S = 0.5 * (I + I.transpose());
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(S, Eigen::EigenvaluesOnly);
-  const Eigen::Vector3d J = es.eigenvalues();  // ascending
+  const Eigen::Vector3d& J = es.eigenvalues();  // ascending
   if (!(J[0] > 0.0))
     throw Error(what + ": inertia matrix is not positive definite (a principal moment is <= 0)");
   if (J[0] + J[1] < J[2] * (1.0 - 1e-9)) {

@@ -3,7 +3,9 @@
 // GCC 12 warns -Wmaybe-uninitialized inside Boost.Odeint's stepper copy constructors (the
 // controlled steppers copy default-constructed error steppers whose buffers are resized before
 // use): a false positive in library code, silenced for this file only.
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 
 #include <Eigen/Geometry>
 #include <array>
@@ -32,7 +34,7 @@ struct Eval {
   Eigen::Matrix3d R_bi, R_oi, R_bo;
   Quaternion q_bi, q_bo;
   Eigen::Vector3d w_bi, w_bo, B_i, B_o, B_b, M_cmd, M_app, g_gg, g_mag, a_grav;
-  double mu_r3;
+  double mu_r3 = 0.0;
 };
 
 class Plant {

@@ -84,7 +84,7 @@ struct Scenario {
 };
 
 struct Sample {
-  double t_s;
+  double t_s = 0.0;
   Quaternion q_bo;
   Quaternion q_bi;
   Eigen::Vector3d euler123_rad;
