@@ -81,7 +81,7 @@ class Reader {
   }
   std::string choice(const YAML::Node& n, const std::string& path,
                      const std::set<std::string>& options) const {
-    const std::string s = text(n, path);
+    std::string s = text(n, path);
     if (!options.count(s)) {
       std::string list;
       for (const auto& o : options) list += (list.empty() ? "" : ", ") + o;

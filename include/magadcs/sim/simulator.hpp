@@ -96,7 +96,7 @@ struct Sample {
   Eigen::Vector3d M_applied_Am2;  // after limits, without the residual dipole
   Eigen::Vector3d torque_gg_Nm;
   Eigen::Vector3d torque_mag_Nm;
-  double pointing_error_rad;  // rotation angle of q_bo
+  double pointing_error_rad = 0.0;  // rotation angle of q_bo
 };
 
 struct Summary {
