@@ -283,13 +283,17 @@ LoadedScenario parse_scenario(const std::string& text, const std::string& source
   {
     const YAML::Node a = root["attitude"];
     if (a.IsDefined()) {
-      rd.keys(a, "attitude", {"q_bo", "w_radps", "w_frame"});
+      rd.keys(a, "attitude", {"q_bo", "w_radps", "w_degps", "w_frame"});
       if (a["q_bo"].IsDefined()) {
         const Eigen::Vector4d q = rd.vector(a["q_bo"], "attitude.q_bo", 4);
         if (!(q.norm() > 1e-12)) rd.fail(a["q_bo"], "attitude.q_bo", "the quaternion is zero");
         sc.q_bo0 = Quaternion(q).normalized();
       }
+      if (a["w_radps"].IsDefined() && a["w_degps"].IsDefined()) {
+        rd.fail(a["w_degps"], "attitude.w_degps", "give the initial rate once, as w_radps or w_degps");
+      }
       if (a["w_radps"].IsDefined()) sc.w0_radps = rd.vec3(a["w_radps"], "attitude.w_radps");
+      if (a["w_degps"].IsDefined()) sc.w0_radps = rd.vec3(a["w_degps"], "attitude.w_degps") * kDeg;
       if (a["w_frame"].IsDefined()) {
         sc.w0_frame =
             rd.choice(a["w_frame"], "attitude.w_frame", {"body_orbit", "body_inertial"}) == "body_orbit"

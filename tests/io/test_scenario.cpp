@@ -56,6 +56,8 @@ TEST(Scenario, GoodFileLoads) {
   EXPECT_EQ(ls.controller->name(), "pd");
   EXPECT_DOUBLE_EQ(ls.scenario.duration_s, 100.0);
   EXPECT_NEAR(ls.scenario.orbit0.r_eci_m.norm(), 6764.44e3 * (1 - 0.001), 1e-3);
+  const LoadedScenario d = parse_scenario(edit("  w_radps: [0, 0, 0]", "  w_degps: [1, 0, 0]"), "s.yaml");
+  EXPECT_NEAR(d.scenario.w0_radps.x(), M_PI / 180, 1e-16);
 }
 
 TEST(Scenario, EveryExampleLoads) {
