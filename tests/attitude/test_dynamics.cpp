@@ -54,7 +54,7 @@ TEST(Dynamics, GravityGradientTorque) {
   EXPECT_NEAR(g.y(), -3 * w2 * (1.0 - 0.6) * t, 1e-15);
   EXPECT_NEAR(g.x(), 0.0, 1e-20);
   const Eigen::Vector3d m(0.1, 0.2, 0.3), b(2e-5, -1e-5, 3e-5);
-  EXPECT_LT((magnetic_torque(m, b) - m.cross(b)).norm(), 1e-20);
+  EXPECT_LT((magnetic_torque(m, b) - m.cross(b)).norm(), 1e-14 * m.cross(b).norm());  // rounding only
 }
 
 }  // namespace

@@ -54,7 +54,9 @@ TEST(Dipole, EciDirectionTurnsWithTheEarth) {
   const DipoleField d = DipoleField::tilted(builtin_model("thesis-b1"), 1999.57);
   const double thg = 0.7;
   const Eigen::Vector3d r_eci(1e6, 6e6, 2e6);
-  EXPECT_LT((d.eci(r_eci, thg) - ecef_to_eci(d.ecef(eci_to_ecef(r_eci, thg)), thg)).norm(), 1e-20);
+  // the same field evaluated in ECI or in ECEF and rotated: rounding only (1e-14 relative)
+  const Eigen::Vector3d b_eci = d.eci(r_eci, thg);
+  EXPECT_LT((b_eci - ecef_to_eci(d.ecef(eci_to_ecef(r_eci, thg)), thg)).norm(), 1e-14 * b_eci.norm());
   const auto& p = d.parameters();
   const double am = thg + p.east_longitude_rad;
   const Eigen::Vector3d m_eci(std::sin(p.coelevation_rad) * std::cos(am),
