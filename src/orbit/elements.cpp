@@ -6,17 +6,13 @@
 #include <sstream>
 #include <string>
 
+#include "format.hpp"
 #include "magadcs/error.hpp"
 
 namespace magadcs::orbit {
 namespace {
 
-std::string num(double x) {
-  std::ostringstream s;
-  s.precision(17);
-  s << x;
-  return s.str();
-}
+using detail::num;
 
 std::string vec(const Eigen::Vector3d& v) {
   return "(" + num(v.x()) + ", " + num(v.y()) + ", " + num(v.z()) + ")";

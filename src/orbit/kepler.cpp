@@ -5,17 +5,13 @@
 #include <sstream>
 #include <string>
 
+#include "format.hpp"
 #include "magadcs/error.hpp"
 
 namespace magadcs::orbit {
 namespace {
 
-std::string num(double x) {
-  std::ostringstream s;
-  s.precision(17);
-  s << x;
-  return s.str();
-}
+using detail::num;
 
 void check_e(double e, const char* where) {
   if (!(e >= 0.0 && e < 1.0)) throw Error(std::string(where) + ": e = " + num(e) + " is outside 0 <= e < 1");

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string>
 
+#include "format.hpp"
 #include "magadcs/error.hpp"
 
 namespace magadcs::orbit {
@@ -28,12 +29,7 @@ constexpr double kMinTolerance = 1e-15;
 // a smaller one means the step size controller is stuck at a singularity.
 constexpr double kMinRelativeStep = 1e-13;
 
-std::string num(double x) {
-  std::ostringstream s;
-  s.precision(17);
-  s << x;
-  return s.str();
-}
+using detail::num;
 
 void check_r(const Eigen::Vector3d& r, const char* where) {
   if (!r.allFinite()) throw Error(std::string(where) + ": r_eci_m is not finite");

@@ -98,12 +98,18 @@ class CountingController final : public Controller {
   int calls_ = 0;
 };
 
-TEST(SampledControl, ZeroOrderHold) {
+// A circular HokieSat-like orbit with the thesis's 2000 tilted dipole.
+sim::Scenario circular_scenario() {
   sim::Scenario sc;
   sc.epoch = Epoch::parse("1999-07-27T02:51:34.6");
   sc.orbit0 = orbit::to_state({6764.44e3, 0.0, 51.6 * M_PI / 180, 0.0, 0.0, 0.0});
   sc.field.dipole = field::DipoleField::tilted(field::builtin_model("thesis-b1").coefficients_at(2000.0));
   sc.spacecraft.inertia = Inertia::diagonal(1.0, 1.4, 0.6);
+  return sc;
+}
+
+TEST(SampledControl, ZeroOrderHold) {
+  sim::Scenario sc = circular_scenario();
   sc.integrator.method = sim::Integrator::rk4;
   sc.integrator.step_s = 0.7;  // not a divisor of the period: steps must end on sample times
   sc.duration_s = 100.0;
@@ -119,11 +125,7 @@ TEST(SampledControl, ZeroOrderHold) {
 
 // Limits hold in the simulator: the applied moment never exceeds them.
 TEST(SampledControl, LimitsInTheSimulator) {
-  sim::Scenario sc;
-  sc.epoch = Epoch::parse("1999-07-27T02:51:34.6");
-  sc.orbit0 = orbit::to_state({6764.44e3, 0.0, 51.6 * M_PI / 180, 0.0, 0.0, 0.0});
-  sc.field.dipole = field::DipoleField::tilted(field::builtin_model("thesis-b1").coefficients_at(2000.0));
-  sc.spacecraft.inertia = Inertia::diagonal(1.0, 1.4, 0.6);
+  sim::Scenario sc = circular_scenario();
   sc.spacecraft.limits.max_Am2 = Eigen::Vector3d::Constant(1e-4);
   sc.q_bo0 = Quaternion::from_axis_angle({1, 0, 0}, 0.3);
   sc.duration_s = 600.0;
