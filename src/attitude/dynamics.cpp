@@ -35,9 +35,10 @@ Inertia::Inertia(const Eigen::Matrix3d& I, const std::string& what) : I_(I) {
 Eigen::Vector3d angular_acceleration(const Inertia& I, const Eigen::Vector3d& w, const Eigen::Vector3d& g) {
   if (I.is_diagonal()) {  // eq. 3.35
     const Eigen::Vector3d d = I.matrix().diagonal();
-    return {((d.y() - d.z()) * w.y() * w.z() + g.x()) / d.x(),
-            ((d.z() - d.x()) * w.z() * w.x() + g.y()) / d.y(),
-            ((d.x() - d.y()) * w.x() * w.y() + g.z()) / d.z()};
+    const Eigen::Vector3d inv = I.inverse().diagonal();  // multiplications rather than divisions per call
+    return {((d.y() - d.z()) * w.y() * w.z() + g.x()) * inv.x(),
+            ((d.z() - d.x()) * w.z() * w.x() + g.y()) * inv.y(),
+            ((d.x() - d.y()) * w.x() * w.y() + g.z()) * inv.z()};
   }
   return I.inverse() * (g - w.cross(I.matrix() * w));  // eq. 3.34
 }

@@ -98,7 +98,7 @@ class Plant {
     e.R_bi = e.q_bi.matrix();  // eq. 3.24
     // rows o1, o2, o3 of the orbital frame (sec. 3.2.1), as orbit::R_oi, inline on this hot path
     const Eigen::Vector3d o3 = -inv_r * r;
-    const Eigen::Vector3d o2 = -h / hn;
+    const Eigen::Vector3d o2 = -(1.0 / hn) * h;
     e.R_oi.row(0) = o2.cross(o3);
     e.R_oi.row(1) = o2;
     e.R_oi.row(2) = o3;
