@@ -8,13 +8,14 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 jobs=$(nproc)
 
 echo "== Release build: tests and benchmarks (benchmarks are built, not run: bench/run_field_bench.sh)"
-cmake -S "$root" -B "$root/build/release" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake -S "$root" -B "$root/build/release" -G Ninja -DCMAKE_BUILD_TYPE=Release -DMAGADCS_BUILD_TESTS=ON \
+      -DMAGADCS_BUILD_BENCH=ON >/dev/null
 cmake --build "$root/build/release" -j "$jobs"
-ctest --test-dir "$root/build/release" --output-on-failure -j "$jobs"
+ctest --test-dir "$root/build/release" --output-on-failure --no-tests=error -j "$jobs"
 
 echo "== ASan + UBSan build"
-cmake -S "$root" -B "$root/build/asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMAGADCS_SANITIZE=ON \
+cmake -S "$root" -B "$root/build/asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMAGADCS_SANITIZE=ON -DMAGADCS_BUILD_TESTS=ON \
       -DMAGADCS_BUILD_BENCH=OFF >/dev/null
 cmake --build "$root/build/asan" -j "$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir "$root/build/asan" --output-on-failure -j "$jobs"
+  ctest --test-dir "$root/build/asan" --output-on-failure --no-tests=error -j "$jobs"
