@@ -14,6 +14,7 @@ option(MAGADCS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MAGADCS_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(MAGADCS_NATIVE "Compile for this machine's instruction set (-march=native)" ON)
 option(MAGADCS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MAGADCS_LTO "Link-time optimisation in Release builds (lets the simulator inline across layers)" ON)
 set(MAGADCS_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
     "The shared/ folder with reference data for tests (tests skip where it is absent)")
 set(MAGADCS_GEOMAGNETISM_DIR "${CMAKE_SOURCE_DIR}/.deps/npm/node_modules/geomagnetism" CACHE PATH
@@ -31,6 +32,17 @@ if(MAGADCS_SANITIZE)
   target_compile_options(magadcs_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                          -fno-sanitize-recover=undefined)
   target_link_options(magadcs_options INTERFACE -fsanitize=address,undefined)
+endif()
+
+# Measured: 13 % off the simulator's right-hand side (docs/PERFORMANCE.md).
+if(MAGADCS_LTO AND NOT MAGADCS_SANITIZE AND CMAKE_BUILD_TYPE STREQUAL "Release")
+  include(CheckIPOSupported)
+  check_ipo_supported(RESULT magadcs_ipo OUTPUT magadcs_ipo_msg LANGUAGES CXX)
+  if(magadcs_ipo)
+    set(CMAKE_INTERPROCEDURAL_OPTIMIZATION ON)
+  else()
+    message(STATUS "link-time optimisation not available: ${magadcs_ipo_msg}")
+  endif()
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
