@@ -271,6 +271,7 @@ Result simulate(const Scenario& sc, const control::Controller& controller) {
       }
     }
   };
+  res.history.reserve(static_cast<std::size_t>(std::min(sc.duration_s / sc.output_step_s, 1e6)) + 2);
   record(0.0);
 
   ode::runge_kutta4<X> rk4;

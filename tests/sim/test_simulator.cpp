@@ -99,8 +99,8 @@ TEST(Simulator, IntegratorsAgree) {
   sc.w0_radps = Eigen::Vector3d(3.1540e-3, 6.9167e-3, 1.2041e-3) * 0.01;
   sc.duration_s = 2 * orbit::period_s(6764.44e3);
   sc.output_step_s = 100.0;
-  const control::PdController pd(Eigen::Matrix3d::Identity() * 1e-4 * 1e4,
-                                 Eigen::Matrix3d::Identity() * 5e-3 * 1e4, control::MomentLaw::mapping);
+  const control::PdController pd(Eigen::Matrix3d::Identity() * 1.0, Eigen::Matrix3d::Identity() * 50.0,
+                                 control::MomentLaw::mapping);
   Eigen::Vector4d q[3];
   int k = 0;
   for (Integrator m : {Integrator::rk4, Integrator::dopri5, Integrator::rkf78}) {
