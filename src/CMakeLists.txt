@@ -24,6 +24,13 @@ add_library(magadcs
   attitude/dynamics.cpp
   control/actuation.cpp
   control/pd.cpp
+  control/riccati.cpp
+  control/linear_model.cpp
+  control/lqr.cpp
+  control/floquet.cpp
+  control/optimize.cpp
+  hardware/coil.cpp
+  hardware/analysis.cpp
   sim/simulator.cpp
   io/scenario.cpp
   io/results.cpp
@@ -31,5 +38,14 @@ add_library(magadcs
 target_include_directories(magadcs
   PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/field)
-target_link_libraries(magadcs PUBLIC Eigen3::Eigen magadcs_options PRIVATE PkgConfig::ERFA yaml-cpp Boost::headers nlohmann_json::nlohmann_json)
+# SLICOT (SB02OD, Riccati) is a static Fortran library: it needs LAPACK, BLAS and the Fortran runtime.
+find_library(MAGADCS_SLICOT_LIB NAMES slicot REQUIRED)
+find_package(LAPACK REQUIRED)
+find_library(MAGADCS_GFORTRAN_LIB NAMES gfortran libgfortran.so.5 REQUIRED
+             HINTS /usr/lib/gcc/x86_64-linux-gnu/12 /usr/lib/x86_64-linux-gnu)
+# NLopt's C++ API (Debian libnlopt-cxx-dev); its CMake package name clashes with the C library's.
+pkg_check_modules(NLOPT_CXX REQUIRED IMPORTED_TARGET nlopt_cxx)
+target_link_libraries(magadcs PUBLIC Eigen3::Eigen magadcs_options
+  PRIVATE PkgConfig::ERFA yaml-cpp Boost::headers nlohmann_json::nlohmann_json
+          PkgConfig::NLOPT_CXX ${MAGADCS_SLICOT_LIB} ${LAPACK_LIBRARIES} ${MAGADCS_GFORTRAN_LIB})
 target_compile_options(magadcs PRIVATE -fopenmp-simd)

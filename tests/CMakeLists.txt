@@ -17,7 +17,13 @@ add_executable(magadcs_tests
   sim/test_simulator.cpp
   sim/test_reference_scipy.cpp
   io/test_scenario.cpp
-  control/test_control.cpp)
+  control/test_control.cpp
+  control/test_riccati.cpp
+  control/test_linear_model.cpp
+  control/test_floquet.cpp
+  control/test_optimize.cpp
+  hardware/test_coil.cpp
+  hardware/test_analysis.cpp)
 target_include_directories(magadcs_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(magadcs_tests PRIVATE magadcs magadcs_options GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(magadcs_tests PRIVATE

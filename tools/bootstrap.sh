@@ -12,8 +12,10 @@ debs=(
   build-essential cmake pkg-config ninja-build
   libeigen3-dev liberfa-dev libboost-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libslicot-dev liblapack-dev libnlopt-cxx-dev
   libgeographiclib-dev gmt
-  nodejs npm python3 python3-numpy python3-scipy
+  nodejs npm python3 python3-numpy python3-scipy python3-matplotlib
+  chromium
 )
 [ "${1:-}" = "--with-peers" ] && debs+=(octave)
 missing=()
