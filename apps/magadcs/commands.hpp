@@ -11,5 +11,9 @@ namespace magadcs::cli {
 std::function<int()> add_field_command(CLI::App& app);
 // Registers `simulate`.
 std::function<int()> add_simulate_command(CLI::App& app);
+// Registers `coil` (torque-coil sizing, thesis Appendix A).
+std::function<int()> add_coil_command(CLI::App& app);
+// Registers `analyze` (gg-stability, slew, pitch-field).
+std::function<int()> add_analyze_command(CLI::App& app);
 
 }  // namespace magadcs::cli

@@ -16,6 +16,8 @@ int main(int argc, char** argv) try {
   app.require_subcommand(1);
   auto run_field = magadcs::cli::add_field_command(app);
   auto run_simulate = magadcs::cli::add_simulate_command(app);
+  auto run_coil = magadcs::cli::add_coil_command(app);
+  auto run_analyze = magadcs::cli::add_analyze_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -24,6 +26,8 @@ int main(int argc, char** argv) try {
   try {
     if (app.got_subcommand("field")) return run_field();
     if (app.got_subcommand("simulate")) return run_simulate();
+    if (app.got_subcommand("coil")) return run_coil();
+    if (app.got_subcommand("analyze")) return run_analyze();
   } catch (const magadcs::Error& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;

@@ -75,6 +75,52 @@ simulate_bad)
   [ ! -e "$tmp/run" ] || fail "an invalid scenario must write nothing"
   run simulate "$tmp/missing.yaml"
   [ "$(rc)" = 2 ] || fail "exit $(rc), want 2"; has err 'cannot open the scenario file' ;;
+coil_table_a2)
+  # Thesis Table A.2: 80 turns (hexagon inscribed in 5.69 in) and 133 turns (7 x 9 in), 0.25 W
+  run coil --moment-Am2 0.9 --power-W 0.25 --gauge 24 --shape polygon --sides 6 --radius-in 5.69
+  [ "$(rc)" = 0 ] || fail "exit $(rc)"
+  has out '^shape,wire,required_moment_Am2,turns_exact,turns,.*,mass_kg,'
+  has out '^polygon6,Table A.1 gauge 24,0.9,79.08[0-9]*,80,'
+  run coil --shape rectangle --width-in 7 --height-in 9 --json
+  [ "$(rc)" = 0 ] || fail "exit $(rc)"
+  python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["turns"] == 133 and abs(d["mass_kg"] / 0.200 - 1) < 0.02, d' "$tmp/out" || fail "bad JSON" ;;
+coil_bad)
+  run coil --shape polygon --radius-m 0.1 --moment-Am2 0
+  [ "$(rc)" = 2 ] || fail "exit $(rc), want 2"; has err '^error: --moment-Am2 0: must be positive'
+  run coil --shape polygon --radius-m 0.1 --power-W -1
+  [ "$(rc)" = 2 ] || fail "exit $(rc), want 2"; has err '^error: --power-W'
+  run coil --shape polygon --radius-m 0.1 --gauge 22
+  [ "$(rc)" = 2 ] || fail "exit $(rc), want 2"; has err '^error: --gauge 22: .*not in thesis Table A.1'
+  run coil --shape circle --radius-m 0.0003
+  [ "$(rc)" = 2 ] || fail "exit $(rc), want 2"; has err '^error: --shape circle --radius-m .*too small for the wire'
+  run coil --shape hexagon --radius-m 0.1
+  [ "$(rc)" = 2 ] || fail "exit $(rc), want 2"; has err "^error: --shape 'hexagon'"
+  run coil --shape polygon --radius-m nan
+  [ "$(rc)" = 2 ] || fail "exit $(rc), want 2"; has err '^error: --radius-m nan' ;;
+gg_stability)
+  run analyze gg-stability --inertia-kgm2 1,1.4,0.6
+  [ "$(rc)" = 0 ] || fail "exit $(rc)"
+  has out '^I1_kgm2,I2_kgm2,I3_kgm2,k1,k3,region,'; has out '^1,1.4,0.6,0.8,0.666[0-9]*,lagrange,yes,'
+  run analyze gg-stability --inertia-kgm2 1.1,1,1.2 --json
+  [ "$(rc)" = 0 ] || fail "exit $(rc)"
+  python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["region"] == "unstable" and not d["pitch_stable"] and "R3" in d["failed"], d' "$tmp/out" || fail "bad JSON"
+  run analyze gg-stability --inertia-kgm2 1,1,3
+  [ "$(rc)" = 2 ] || fail "exit $(rc), want 2"; has err '^error: --inertia-kgm2: .*triangle inequality'
+  run analyze gg-stability --inertia-kgm2 1,1
+  [ "$(rc)" = 2 ] || fail "exit $(rc), want 2"; has err '^error: --inertia-kgm2' ;;
+slew)
+  # eq. 4.30: 2 sqrt(1 kg m^2 * (pi/2) / (0.9 A m^2 * 30 uT)) = 482.40 s
+  run analyze slew --angle-deg 90 --inertia-kgm2 1 --moment-Am2 0.9 --field-nT 30000
+  [ "$(rc)" = 0 ] || fail "exit $(rc)"
+  has out '^angle_deg,inertia_kgm2,moment_Am2,field_nT,torque_Nm,time_s,peak_rate_degps$'; has out ',482.40[0-9]*,'
+  run analyze slew --angle-deg 90 --inertia-kgm2 1 --moment-Am2 0.9 --field-nT 0
+  [ "$(rc)" = 2 ] || fail "exit $(rc), want 2"; has err '^error: --field-nT 0' ;;
+pitch_field)
+  run analyze pitch-field --degree 1 --json
+  [ "$(rc)" = 0 ] || fail "exit $(rc)"
+  python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["samples"] == 360 and d["B_o2_std_nT"] < 0.02 * d["B_mean_nT"], d' "$tmp/out" || fail "bad JSON"
+  run analyze pitch-field --samples 1
+  [ "$(rc)" = 2 ] || fail "exit $(rc), want 2"; has err '^error: --samples 1' ;;
 *) echo "unknown case $case_name"; exit 2 ;;
 esac
 echo "ok [$case_name]"
