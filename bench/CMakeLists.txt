@@ -38,3 +38,9 @@ target_compile_definitions(bench_field PRIVATE MAGADCS_SHARED_DIR="${MAGADCS_SHA
 add_executable(bench_sim bench_sim.cpp)
 target_link_libraries(bench_sim PRIVATE magadcs magadcs_options benchmark::benchmark)
 target_compile_definitions(bench_sim PRIVATE MAGADCS_SHARED_DIR="${MAGADCS_SHARED_DIR}")
+
+# The Floquet check and the Nelder-Mead Q optimisation beside peers/floquet_scipy.py;
+# run_control_bench.sh prints the ratios.
+add_executable(bench_control bench_control.cpp)
+target_link_libraries(bench_control PRIVATE magadcs magadcs_options benchmark::benchmark)
+target_compile_definitions(bench_control PRIVATE MAGADCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
