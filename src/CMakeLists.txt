@@ -27,12 +27,14 @@ add_library(magadcs
   control/riccati.cpp
   control/linear_model.cpp
   control/lqr.cpp
+  control/design.cpp
   control/floquet.cpp
   control/optimize.cpp
   hardware/coil.cpp
   hardware/analysis.cpp
   sim/simulator.cpp
   io/scenario.cpp
+  reproduce/thesis.cpp
   io/results.cpp
   ${builtin_cpp})
 target_include_directories(magadcs
@@ -49,3 +51,5 @@ target_link_libraries(magadcs PUBLIC Eigen3::Eigen magadcs_options
   PRIVATE PkgConfig::ERFA yaml-cpp Boost::headers nlohmann_json::nlohmann_json
           PkgConfig::NLOPT_CXX ${MAGADCS_SLICOT_LIB} ${LAPACK_LIBRARIES} ${MAGADCS_GFORTRAN_LIB})
 target_compile_options(magadcs PRIVATE -fopenmp-simd)
+# where `magadcs run` finds the report script (tools/report/make_report.py)
+target_compile_definitions(magadcs PRIVATE MAGADCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

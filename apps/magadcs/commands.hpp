@@ -11,6 +11,13 @@ namespace magadcs::cli {
 std::function<int()> add_field_command(CLI::App& app);
 // Registers `simulate`.
 std::function<int()> add_simulate_command(CLI::App& app);
+// Registers `design`, `floquet` and `optimize` (thesis ch. 5).
+std::function<int()> add_design_command(CLI::App& app);
+std::function<int()> add_floquet_command(CLI::App& app);
+std::function<int()> add_optimize_command(CLI::App& app);
+// Registers `run` and `reproduce` (the main job and thesis chapter 6, with the report).
+std::function<int()> add_run_command(CLI::App& app);
+std::function<int()> add_reproduce_command(CLI::App& app);
 // Registers `coil` (torque-coil sizing, thesis Appendix A).
 std::function<int()> add_coil_command(CLI::App& app);
 // Registers `analyze` (gg-stability, slew, pitch-field).

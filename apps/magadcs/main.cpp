@@ -16,6 +16,11 @@ int main(int argc, char** argv) try {
   app.require_subcommand(1);
   auto run_field = magadcs::cli::add_field_command(app);
   auto run_simulate = magadcs::cli::add_simulate_command(app);
+  auto run_design = magadcs::cli::add_design_command(app);
+  auto run_floquet = magadcs::cli::add_floquet_command(app);
+  auto run_optimize = magadcs::cli::add_optimize_command(app);
+  auto run_run = magadcs::cli::add_run_command(app);
+  auto run_reproduce = magadcs::cli::add_reproduce_command(app);
   auto run_coil = magadcs::cli::add_coil_command(app);
   auto run_analyze = magadcs::cli::add_analyze_command(app);
   try {
@@ -26,6 +31,11 @@ int main(int argc, char** argv) try {
   try {
     if (app.got_subcommand("field")) return run_field();
     if (app.got_subcommand("simulate")) return run_simulate();
+    if (app.got_subcommand("design")) return run_design();
+    if (app.got_subcommand("floquet")) return run_floquet();
+    if (app.got_subcommand("optimize")) return run_optimize();
+    if (app.got_subcommand("run")) return run_run();
+    if (app.got_subcommand("reproduce")) return run_reproduce();
     if (app.got_subcommand("coil")) return run_coil();
     if (app.got_subcommand("analyze")) return run_analyze();
   } catch (const magadcs::Error& e) {

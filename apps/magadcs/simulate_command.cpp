@@ -4,6 +4,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "magadcs/control/design.hpp"
 #include "magadcs/io/results.hpp"
 #include "magadcs/io/scenario.hpp"
 
@@ -13,11 +14,16 @@ std::function<int()> add_simulate_command(CLI::App& app) {
   struct Args {
     std::string scenario;
     std::string out = "out";
+    std::string model = "nonlinear";
   };
   auto a = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand("simulate", "Run the nonlinear simulation of a scenario file");
   sub->add_option("scenario", a->scenario, "Scenario file (YAML; see docs/scenario.md)")->required();
   sub->add_option("-o,--output", a->out, "Output folder for history.csv and summary.json")
+      ->capture_default_str();
+  sub->add_option("--model", a->model,
+                  "nonlinear (eq. 5.1-5.5), ltv (periodic linear, eq. 5.48) or linear (averaged, F - G-bar K)")
+      ->check(CLI::IsMember({"nonlinear", "ltv", "linear"}))
       ->capture_default_str();
   sub->footer(
       "Writes OUT/history.csv (one row per output sample: quaternion q_bo, Euler 1-2-3 angles, rates,\n"
@@ -26,7 +32,16 @@ std::function<int()> add_simulate_command(CLI::App& app) {
       "prints the summary. Exit status 2 when the scenario is invalid; nothing is written then.");
   return [a]() -> int {
     io::LoadedScenario ls = io::load_scenario(a->scenario);
-    const sim::Result r = sim::simulate(ls.scenario, *ls.controller);
+    sim::Result r;
+    if (a->model == "nonlinear") {
+      r = sim::simulate(ls.scenario, *ls.controller);
+    } else {
+      control::DesignSpec spec = ls.design;
+      spec.floquet_check = false;
+      const control::Design d = control::design(ls.scenario, spec);
+      r = control::simulate_linear(ls.scenario, d,
+                                   a->model == "ltv" ? control::LinearKind::ltv : control::LinearKind::lti);
+    }
     io::write_results(a->out, ls.scenario, r, ls.controller->name());
     std::cout << io::summary_json(ls.scenario, r, ls.controller->name()) << "\n";
     std::cerr << "wrote " << a->out << "/history.csv (" << r.history.size() << " rows) and " << a->out

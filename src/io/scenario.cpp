@@ -8,6 +8,9 @@
 #include <set>
 #include <sstream>
 
+#include <Eigen/Eigenvalues>
+
+#include "magadcs/control/design.hpp"
 #include "magadcs/control/pd.hpp"
 #include "magadcs/error.hpp"
 #include "magadcs/field/loaders.hpp"
@@ -116,19 +119,84 @@ class Reader {
   std::string source_;
 };
 
-std::unique_ptr<control::Controller> read_controller(const Reader& rd, const YAML::Node& n) {
-  if (!n.IsDefined() || n.IsNull()) return std::make_unique<control::NoControl>();
-  rd.keys(n, "controller", {"type", "law", "Kp", "Kd", "sample_period_s"});
-  const std::string type = rd.choice(rd.required(n, "controller", "type"), "controller.type", {"none", "pd"});
-  if (type == "none") return std::make_unique<control::NoControl>();
-  const std::string law =
-      n["law"].IsDefined() ? rd.choice(n["law"], "controller.law", {"projection", "mapping"}) : "mapping";
-  const Eigen::Matrix3d Kp = rd.mat3(rd.required(n, "controller", "Kp"), "controller.Kp");
-  const Eigen::Matrix3d Kd = rd.mat3(rd.required(n, "controller", "Kd"), "controller.Kd");
-  const double period = rd.number_or(n, "controller", "sample_period_s", 0.0);
-  if (period < 0.0) rd.fail(n["sample_period_s"], "controller.sample_period_s", "must be >= 0");
-  return std::make_unique<control::PdController>(
-      Kp, Kd, law == "projection" ? control::MomentLaw::projection : control::MomentLaw::mapping, period);
+// A 6x6 matrix as rows, or its diagonal as six numbers.
+Eigen::Matrix<double, 6, 6> mat6(const Reader& rd, const YAML::Node& n, const std::string& path) {
+  if (n.IsSequence() && n.size() == 6 && n[0].IsScalar()) return rd.vector(n, path, 6).asDiagonal();
+  if (!n.IsSequence() || n.size() != 6)
+    rd.fail(n, path, "expected a 6x6 matrix (six rows of six numbers) or its diagonal (six numbers)");
+  Eigen::Matrix<double, 6, 6> m;
+  for (int i = 0; i < 6; ++i)
+    m.row(i) = rd.vector(n[static_cast<std::size_t>(i)], path + "[" + std::to_string(i) + "]", 6).transpose();
+  return m;
+}
+
+// Symmetric (to 1e-12 relative) with eigenvalues >= -1e-12 max|eig| (semi-definite) or > 0.
+template <class M>
+void check_weight(const Reader& rd, const YAML::Node& n, const std::string& path, const M& W, bool definite) {
+  const double scale = std::max(W.cwiseAbs().maxCoeff(), 1e-300);
+  if ((W - W.transpose()).cwiseAbs().maxCoeff() > 1e-12 * scale) rd.fail(n, path, "must be symmetric");
+  Eigen::SelfAdjointEigenSolver<M> es(W);
+  const double lo = es.eigenvalues().minCoeff();
+  if (definite && !(lo > 0.0))
+    rd.fail(n, path, "must be positive definite (smallest eigenvalue " + std::to_string(lo) + ")");
+  if (!definite && lo < -1e-12 * scale)
+    rd.fail(n, path, "must be positive semi-definite (smallest eigenvalue " + std::to_string(lo) + ")");
+}
+
+control::DesignSpec read_controller(const Reader& rd, const YAML::Node& n) {
+  control::DesignSpec spec;
+  if (!n.IsDefined() || n.IsNull()) return spec;
+  rd.keys(n, "controller", {"type", "law", "Kp", "Kd", "Q", "R", "K", "form", "orbits", "sample_period_s"});
+  const std::string type =
+      rd.choice(rd.required(n, "controller", "type"), "controller.type", {"none", "pd", "lqr"});
+  if (type == "none") {
+    for (const char* k : {"law", "Kp", "Kd", "Q", "R", "K"})
+      if (n[k].IsDefined()) rd.fail(n[k], std::string("controller.") + k, "not used with type none");
+    return spec;
+  }
+  spec.law = (n["law"].IsDefined() ? rd.choice(n["law"], "controller.law", {"projection", "mapping"})
+                                   : std::string("mapping")) == "projection"
+                 ? control::MomentLaw::projection
+                 : control::MomentLaw::mapping;
+  spec.sample_period_s = rd.number_or(n, "controller", "sample_period_s", 0.0);
+  if (spec.sample_period_s < 0.0) rd.fail(n["sample_period_s"], "controller.sample_period_s", "must be >= 0");
+  if (n["form"].IsDefined())
+    spec.form = rd.choice(n["form"], "controller.form", {"quaternion", "euler"}) == "euler"
+                    ? control::StateForm::euler
+                    : control::StateForm::quaternion;
+  if (n["orbits"].IsDefined()) {
+    const double o = rd.number(n["orbits"], "controller.orbits");
+    if (o < 1 || o != std::floor(o) || o > 1000) rd.fail(n["orbits"], "controller.orbits", "must be a whole number 1..1000");
+    spec.orbits = static_cast<int>(o);
+  }
+  if (type == "pd") {
+    spec.kind = control::LawKind::pd;
+    for (const char* k : {"Q", "R", "K"})
+      if (n[k].IsDefined()) rd.fail(n[k], std::string("controller.") + k, "not used with type pd (LQR only)");
+    spec.Kp = rd.mat3(rd.required(n, "controller", "Kp"), "controller.Kp");
+    spec.Kd = rd.mat3(rd.required(n, "controller", "Kd"), "controller.Kd");
+    return spec;
+  }
+  spec.kind = control::LawKind::lqr;
+  for (const char* k : {"Kp", "Kd"})
+    if (n[k].IsDefined()) rd.fail(n[k], std::string("controller.") + k, "not used with type lqr (P-D only)");
+  if (n["K"].IsDefined()) {
+    const YAML::Node k = n["K"];
+    if (!k.IsSequence() || k.size() != 3) rd.fail(k, "controller.K", "expected three rows of six numbers");
+    control::Mat36 K;
+    for (int i = 0; i < 3; ++i)
+      K.row(i) = rd.vector(k[static_cast<std::size_t>(i)], "controller.K[" + std::to_string(i) + "]", 6).transpose();
+    spec.K = K;
+    if (n["Q"].IsDefined()) rd.fail(n["Q"], "controller.Q", "give either Q (to design) or K (designed), not both");
+  } else {
+    spec.Q = mat6(rd, rd.required(n, "controller", "Q"), "controller.Q");
+    check_weight(rd, n["Q"], "controller.Q", spec.Q, false);
+  }
+  if (n["R"].IsDefined()) {
+    spec.R = rd.mat3(n["R"], "controller.R");
+    check_weight(rd, n["R"], "controller.R", spec.R, true);
+  }
+  return spec;
 }
 
 }  // namespace
@@ -145,7 +213,7 @@ LoadedScenario parse_scenario(const std::string& text, const std::string& source
   if (!root.IsDefined() || root.IsNull()) throw Error(source + ": the scenario file is empty");
   rd.keys(root, "",
           {"name", "epoch", "spacecraft", "orbit", "field", "attitude", "controller", "integrator",
-           "duration_s", "duration_orbits", "output_step_s", "settling", "gravity_gradient"});
+           "duration_s", "duration_orbits", "output_step_s", "settling", "gravity_gradient", "conventions"});
   LoadedScenario out;
   out.source = source;
   sim::Scenario& sc = out.scenario;
@@ -302,7 +370,7 @@ LoadedScenario parse_scenario(const std::string& text, const std::string& source
       }
     }
   }
-  out.controller = read_controller(rd, root["controller"]);
+  out.design = read_controller(rd, root["controller"]);
   // integrator
   if (root["integrator"].IsDefined()) {
     const YAML::Node in = root["integrator"];
@@ -340,6 +408,38 @@ LoadedScenario parse_scenario(const std::string& text, const std::string& source
     sc.settling.hold_s = rd.number_or(s, "settling", "hold_s", 0.0);
     if (sc.settling.hold_s < 0.0) rd.fail(s["hold_s"], "settling.hold_s", "must be >= 0");
     if (s["stop"].IsDefined()) sc.settling.stop = rd.boolean(s["stop"], "settling.stop");
+  }
+  // the thesis's design conventions (thesis-errata item 6): applied to the field here so that
+  // design and simulation see the same field
+  if (root["conventions"].IsDefined()) {
+    const YAML::Node c = root["conventions"];
+    if (rd.choice(c, "conventions", {"physical", "thesis"}) == "thesis") {
+      out.design.conventions = control::Conventions::thesis;
+      const YAML::Node ctl = root["controller"];
+      if (ctl.IsDefined() && ctl["R"].IsDefined() && !out.design.R.isIdentity(0.0))
+        rd.fail(ctl["R"], "controller.R", "conventions: thesis uses R = identity (thesis-errata item 6)");
+      if (ctl.IsDefined() && ctl["orbits"].IsDefined() && out.design.orbits != 1)
+        rd.fail(ctl["orbits"], "controller.orbits", "conventions: thesis averages over one orbit (thesis-errata item 6)");
+      if (out.design.form != control::StateForm::quaternion)
+        rd.fail(ctl["form"], "controller.form", "conventions: thesis designs on the quaternion form (eq. 5.21)");
+      try {
+        sc = control::apply_thesis_conventions(sc);
+      } catch (const Error& e) {
+        rd.fail(c, "conventions", e.what());
+      }
+    }
+  }
+  // the controller of the nonlinear loop: an LQR is designed here (eq. 5.43-5.44)
+  try {
+    control::Mat36 Kq = out.design.K ? *out.design.K : control::Mat36::Zero();
+    if (out.design.kind == control::LawKind::lqr && !out.design.K) {
+      control::DesignSpec quick = out.design;
+      quick.floquet_check = false;
+      Kq = control::design(sc, quick).K_quaternion;
+    }
+    out.controller = control::make_controller(out.design, Kq);
+  } catch (const Error& e) {
+    rd.fail(root["controller"], "controller", e.what());
   }
   return out;
 }

@@ -75,7 +75,7 @@ TEST(Scenario, UnknownKeysWrongTypesMissingKeys) {
   expect_error(edit("  inertia_kgm2:", "  inertia_kg:"), 4, "spacecraft.inertia_kg", "unknown key");
   expect_error(edit("duration_s: 100", "duration_s: long"), 16, "duration_s", "'long' is not a number");
   expect_error(edit("  q_bo: [0, 0, 0, 1]", "  q_bo: [0, 0, 1]"), 10, "attitude.q_bo", "list of 4 numbers");
-  expect_error(edit("  type: pd", "  type: lqr"), 13, "controller.type", "'lqr' is not one of");
+  expect_error(edit("  type: pd", "  type: lqg"), 13, "controller.type", "'lqg' is not one of");
   expect_error(edit("  Kd: [5.0e-3, 5.0e-3, 5.0e-3]\n", ""), 13, "controller.Kd", "required key is missing");
   expect_error(edit("epoch: 1999-07-27T02:51:34.6\n", ""), 1, "epoch", "required key is missing");
   expect_error(edit("epoch: 1999-07-27T02:51:34.6", "epoch: 1999-13-27"), 2, "epoch", "month");
@@ -90,6 +90,37 @@ TEST(Scenario, UnknownKeysWrongTypesMissingKeys) {
     ADD_FAILURE() << "no error for broken YAML";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("s.yaml:1: not valid YAML"), std::string::npos) << e.what();
+  }
+}
+
+// The LQR section: weights of the wrong size or not (semi-)definite, gains of the wrong shape,
+// keys of the other law, and the thesis conventions' fixed choices.
+TEST(Scenario, LqrControllerErrors) {
+  const std::string pd = "  type: pd\n  Kp: [1.0e-4, 1.0e-4, 1.0e-4]\n  Kd: [5.0e-3, 5.0e-3, 5.0e-3]\n";
+  auto lqr = [&](const std::string& body) { return edit(pd, "  type: lqr\n" + body); };
+  EXPECT_NO_THROW((void)parse_scenario(lqr("  Q: [1.0e-3, 1.0e-3, 1.0e-3, 1, 1, 1]\n"), "s.yaml"));
+  expect_error(lqr("  Q: [1, 1, 1]\n"), 14, "controller.Q", "6x6");
+  expect_error(lqr("  Q: [1, 1, 1, 1, 1, -1]\n"), 14, "controller.Q", "positive semi-definite");
+  expect_error(lqr("  Q: [[1,0,0,0,0,0],[1,1,0,0,0,0],[0,0,1,0,0,0],[0,0,0,1,0,0],[0,0,0,0,1,0],[0,0,0,0,0,1]]\n"),
+               14, "controller.Q", "symmetric");
+  expect_error(lqr("  Q: [1, 1, 1, 1, 1, 1]\n  R: [1, 0, 1]\n"), 15, "controller.R", "positive definite");
+  expect_error(lqr("  Q: [1, 1, 1, 1, 1, 1]\n  R: [1, 1]\n"), 15, "controller.R", "3x3 matrix");
+  expect_error(lqr("  K: [[1, 2, 3, 4, 5, 6], [1, 2, 3]]\n"), 14, "controller.K", "three rows");
+  expect_error(lqr("  K: [[1,2,3,4,5,6],[1,2,3,4,5,6],[1,2,3,4,5]]\n"), 14, "controller.K[2]", "list of 6");
+  expect_error(lqr("  Q: [1, 1, 1, 1, 1, 1]\n  Kp: [1, 1, 1]\n"), 15, "controller.Kp", "P-D only");
+  expect_error(lqr("  R: [1, 1, 1]\n"), 13, "controller.Q", "required key is missing");
+  expect_error(lqr("  Q: [1, 1, 1, 1, 1, 1]\n  orbits: 0\n"), 15, "controller.orbits", "whole number");
+  expect_error(edit(pd, "  type: none\n  Q: [1, 1, 1, 1, 1, 1]\n"), 14, "controller.Q", "type none");
+  expect_error(edit("duration_s: 100", "duration_s: 100\nconventions: matlab"), 17, "conventions", "not one of");
+  expect_error(edit(pd, "  type: lqr\n  Q: [1, 1, 1, 1, 1, 1]\n  R: [2, 2, 2]\n") + "conventions: thesis\n", 15,
+               "controller.R", "R = identity");
+  // a design that cannot exist: no weight on the attitude and none on the rates of an unstable
+  // axis is undetectable -> the Riccati error, reported at the controller section
+  try {
+    (void)parse_scenario(lqr("  Q: [0, 0, 0, 0, 0, 0]\n"), "s.yaml");
+    ADD_FAILURE() << "no error for an undetectable design";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("s.yaml:13: controller:"), std::string::npos) << e.what();
   }
 }
 

@@ -9,13 +9,15 @@
 #include <string>
 
 #include "magadcs/control/controller.hpp"
+#include "magadcs/control/design.hpp"
 #include "magadcs/sim/simulator.hpp"
 
 namespace magadcs::io {
 
 struct LoadedScenario {
   sim::Scenario scenario;
-  std::unique_ptr<control::Controller> controller;
+  std::unique_ptr<control::Controller> controller;  // the nonlinear loop's (an LQR is designed)
+  control::DesignSpec design;                       // the controller section, for magadcs design
   std::string source;  // the file
 };
 

@@ -1,0 +1,279 @@
+// magadcs design / floquet / optimize: the control design of a scenario (thesis ch. 5).
+#include <yaml-cpp/yaml.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "commands.hpp"
+#include "magadcs/control/design.hpp"
+#include "magadcs/control/optimize.hpp"
+#include "magadcs/error.hpp"
+#include "magadcs/io/results.hpp"
+#include "magadcs/io/scenario.hpp"
+
+namespace magadcs::cli {
+namespace {
+
+using nlohmann::json;
+
+template <class M>
+json matrix_json(const M& m) {
+  json rows = json::array();
+  for (int i = 0; i < m.rows(); ++i) {
+    json r = json::array();
+    for (int j = 0; j < m.cols(); ++j) r.push_back(m(i, j));
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+template <class V>
+json complex_json(const V& v) {
+  json out = json::array();
+  for (int i = 0; i < v.size(); ++i)
+    out.push_back({{"re", v[i].real()}, {"im", v[i].imag()}, {"abs", std::abs(v[i])}});
+  return out;
+}
+
+template <class M>
+void print_matrix(std::ostream& os, const std::string& title, const M& m) {
+  os << title << "\n";
+  for (int i = 0; i < m.rows(); ++i) {
+    os << "  ";
+    for (int j = 0; j < m.cols(); ++j) os << std::setw(13) << std::setprecision(6) << m(i, j);
+    os << "\n";
+  }
+}
+
+std::string form_name(control::StateForm f) { return f == control::StateForm::quaternion ? "quaternion" : "euler"; }
+
+json floquet_json(const control::FloquetResult& f) {
+  return {{"span_s", f.span_s},
+          {"steps", f.steps},
+          {"multipliers", complex_json(f.multipliers)},
+          {"spectral_radius", f.spectral_radius},
+          {"stable", f.stable},
+          {"trace_integral", f.trace_integral},
+          {"liouville_rel_error", f.liouville_rel_error}};
+}
+
+json design_json(const io::LoadedScenario& ls, const control::Design& d) {
+  const control::DesignSpec& s = ls.design;
+  json j;
+  j["scenario"] = ls.scenario.name;
+  j["conventions"] = s.conventions == control::Conventions::thesis ? "thesis" : "physical";
+  j["controller"] = s.kind == control::LawKind::none ? "none" : s.kind == control::LawKind::pd ? "pd" : "lqr";
+  j["form"] = form_name(s.form);
+  j["law"] = s.law == control::MomentLaw::mapping ? "mapping" : "projection";
+  j["orbits"] = s.orbits;
+  j["orbital_rate_radps"] = d.model.orbital_rate_radps();
+  j["period_s"] = d.model.period_s();
+  j["sigma"] = {d.model.sigma()[0], d.model.sigma()[1], d.model.sigma()[2]};
+  j["F"] = matrix_json(d.model.F());
+  j["G_bar"] = matrix_json(d.model.G_bar());
+  j["G_bar_error"] = d.model.G_bar_error();
+  j["G_bar_evaluations"] = d.model.G_bar_evaluations();
+  j["K"] = matrix_json(d.K);
+  j["K_quaternion"] = matrix_json(d.K_quaternion);
+  if (s.kind == control::LawKind::lqr) {
+    j["Q"] = matrix_json(s.Q);
+    j["R"] = matrix_json(s.R);
+  }
+  if (d.care) {
+    j["riccati"] = {{"S", matrix_json(d.care->S)}, {"residual_rel", d.care->residual_rel}};
+  }
+  j["lti_eigenvalues"] = complex_json(d.lti_eigenvalues);
+  j["floquet"] = floquet_json(d.floquet);
+  j["verdict"] = d.floquet.stable ? "stable" : "unstable";
+  return j;
+}
+
+void print_design(std::ostream& os, const io::LoadedScenario& ls, const control::Design& d) {
+  const control::DesignSpec& s = ls.design;
+  os << "scenario " << ls.scenario.name << ": "
+     << (s.kind == control::LawKind::none ? "no control" : s.kind == control::LawKind::pd ? "P-D" : "LQR")
+     << ", " << form_name(s.form) << " form, "
+     << (s.conventions == control::Conventions::thesis ? "thesis conventions (thesis-errata item 6)"
+                                                       : "physical conventions")
+     << "\n";
+  os << "orbital rate w_c = " << d.model.orbital_rate_radps() << " rad/s, period " << d.model.period_s()
+     << " s; sigma = " << d.model.sigma().transpose() << " (eq. 5.19)\n";
+  print_matrix(os, "F (eq. 5.18) [1/s^2, 1/s]:", d.model.F());
+  print_matrix(os, "G-bar lower block (eq. 5.39) [1/(A m^2 s^2)]:", d.model.G_bar().bottomRows<3>());
+  os << "  quadrature: " << d.model.G_bar_evaluations() << " field evaluations, error estimate "
+     << d.model.G_bar_error() << "\n";
+  print_matrix(os, "K on the model state (M~ = -K x, eq. 5.42):", d.K);
+  if (d.care) os << "  Riccati residual (relative): " << d.care->residual_rel << "\n";
+  os << "eigenvalues of F - G-bar K [1/s]:\n";
+  for (int i = 0; i < 6; ++i) os << "  " << d.lti_eigenvalues[i].real() << " + " << d.lti_eigenvalues[i].imag() << "i\n";
+  os << "Floquet multipliers over " << d.floquet.span_s << " s (" << s.floquet.periods << " orbit"
+     << (s.floquet.periods > 1 ? "s" : "") << "), |mu|:\n";
+  for (int i = 0; i < 6; ++i)
+    os << "  " << std::setw(12) << d.floquet.multipliers[i].real() << " + " << std::setw(12)
+       << d.floquet.multipliers[i].imag() << "i   |mu| = " << std::abs(d.floquet.multipliers[i]) << "\n";
+  os << "spectral radius " << d.floquet.spectral_radius << " -> "
+     << (d.floquet.stable ? "STABLE" : "UNSTABLE") << " (periodic linear closed loop, eq. 5.48); Liouville check "
+     << d.floquet.liouville_rel_error << "\n";
+}
+
+// Writes text to path through a temporary file and a rename (no half-written file).
+void write_atomically(const std::string& path, const std::string& text) {
+  const std::filesystem::path p(path);
+  if (p.has_parent_path() && !std::filesystem::is_directory(p.parent_path()))
+    throw Error(path + ": the folder " + p.parent_path().string() + " does not exist");
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp);
+    if (!f) throw Error(path + ": cannot write");
+    f << text;
+    if (!f) throw Error(path + ": write failed");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+}  // namespace
+
+std::function<int()> add_design_command(CLI::App& app) {
+  struct Args {
+    std::string scenario;
+    std::string json_out;
+    int periods = 1;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand("design", "Design the scenario's controller and check it (F, G-bar, K, Floquet)");
+  sub->add_option("scenario", a->scenario, "Scenario file (YAML)")->required();
+  sub->add_option("--json", a->json_out, "Also write the design as JSON to this file");
+  sub->add_option("--floquet-orbits", a->periods, "Orbits in the monodromy (sec. 5.1.5)")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  return [a]() -> int {
+    io::LoadedScenario ls = io::load_scenario(a->scenario);
+    ls.design.floquet.periods = a->periods;
+    const control::Design d = control::design(ls.scenario, ls.design);
+    print_design(std::cout, ls, d);
+    if (!a->json_out.empty()) write_atomically(a->json_out, design_json(ls, d).dump(2) + "\n");
+    return 0;
+  };
+}
+
+std::function<int()> add_floquet_command(CLI::App& app) {
+  struct Args {
+    std::string scenario;
+    int periods = 1;
+    std::string method = "rk4";
+    bool json = false;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand("floquet", "Floquet multipliers of the scenario's periodic closed loop");
+  sub->add_option("scenario", a->scenario, "Scenario file (YAML)")->required();
+  sub->add_option("--orbits", a->periods, "Orbits in the monodromy")->check(CLI::Range(1, 1000))->capture_default_str();
+  sub->add_option("--method", a->method, "rk4 (automatic step) or rkf78 (adaptive)")
+      ->check(CLI::IsMember({"rk4", "rkf78"}))
+      ->capture_default_str();
+  sub->add_flag("--json", a->json, "Print JSON instead of text");
+  return [a]() -> int {
+    io::LoadedScenario ls = io::load_scenario(a->scenario);
+    ls.design.floquet.periods = a->periods;
+    ls.design.floquet.method =
+        a->method == "rk4" ? control::FloquetOptions::Method::rk4 : control::FloquetOptions::Method::rkf78;
+    const control::Design d = control::design(ls.scenario, ls.design);
+    if (a->json) {
+      std::cout << floquet_json(d.floquet).dump(2) << "\n";
+      return 0;
+    }
+    std::cout << "monodromy over " << d.floquet.span_s << " s, " << d.floquet.steps << " steps:\n";
+    for (int i = 0; i < 6; ++i)
+      std::cout << "  mu" << i + 1 << " = " << d.floquet.multipliers[i].real() << " + "
+                << d.floquet.multipliers[i].imag() << "i   |mu| = " << std::abs(d.floquet.multipliers[i]) << "\n";
+    std::cout << "spectral radius " << d.floquet.spectral_radius << ": "
+              << (d.floquet.stable ? "stable" : "unstable") << "\n";
+    return 0;
+  };
+}
+
+std::function<int()> add_optimize_command(CLI::App& app) {
+  struct Args {
+    std::string scenario;
+    std::string out;
+    std::string method = "nelder-mead";
+    int max_evaluations = 2000;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand("optimize", "Optimise the LQR weight Q for the periodic loop (sec. 5.2.4)");
+  sub->add_option("scenario", a->scenario, "Scenario file (YAML) with an LQR controller and a diagonal Q")->required();
+  sub->add_option("-o,--output", a->out, "Write the scenario with the optimised Q here (ready to simulate)")->required();
+  sub->add_option("--method", a->method, "nelder-mead (sum of squared multipliers) or eigenvector (sec. 6.5)")
+      ->check(CLI::IsMember({"nelder-mead", "eigenvector"}))
+      ->capture_default_str();
+  sub->add_option("--max-evaluations", a->max_evaluations, "Cost evaluations at most")
+      ->check(CLI::Range(10, 1000000))
+      ->capture_default_str();
+  return [a]() -> int {
+    io::LoadedScenario ls = io::load_scenario(a->scenario);
+    const control::DesignSpec& s = ls.design;
+    if (s.kind != control::LawKind::lqr || s.K)
+      throw Error(a->scenario + ": controller: optimize needs type lqr with a weight Q (not given gains K)");
+    if (!s.Q.isDiagonal(0.0)) throw Error(a->scenario + ": controller.Q: optimize works on a diagonal Q");
+    control::DesignSpec quick = s;
+    quick.floquet_check = false;
+    const control::Design d = control::design(ls.scenario, quick);
+    control::QProblem p;
+    p.F = d.model.F();
+    p.G_bar = d.model.G_bar();
+    p.G = d.model.input_fn();
+    p.R = s.R;
+    p.q0_diag = s.Q.diagonal();
+    p.t0_s = d.model.t0_s();
+    p.period_s = d.model.period_s();
+    auto progress = [](const control::QProgress& g) {
+      if (g.evaluations % 20 == 0)
+        std::cerr << "\roptimize: evaluation " << g.evaluations << ", best cost " << g.best_cost
+                  << ", spectral radius " << g.spectral_radius << "      " << std::flush;
+    };
+    control::QOptimizeResult r;
+    if (a->method == "nelder-mead") {
+      control::QOptimizeOptions o;
+      o.max_evaluations = a->max_evaluations;
+      o.progress = progress;
+      r = control::optimize_q_nelder_mead(p, o);
+    } else {
+      control::EigenvectorOptions o;
+      o.progress = progress;
+      r = control::optimize_q_eigenvector(p, o);
+    }
+    std::cerr << "\n";
+    std::cout << "start  Q diag " << r.q0_diag.transpose() << "\n       cost " << r.cost0 << ", spectral radius "
+              << r.floquet0.spectral_radius << "\n";
+    std::cout << "result Q diag " << r.q_diag.transpose() << "\n       cost " << r.cost << ", spectral radius "
+              << r.floquet.spectral_radius << " (" << (r.floquet.stable ? "stable" : "unstable") << "), "
+              << r.evaluations << " evaluations, " << r.stop_reason << "\n";
+    print_matrix(std::cout, "K:", r.K);
+    // the input scenario with the optimised Q
+    YAML::Node root = YAML::LoadFile(a->scenario);
+    YAML::Node q(YAML::NodeType::Sequence);
+    for (int i = 0; i < 6; ++i) q.push_back(r.q_diag[i]);
+    q.SetStyle(YAML::EmitterStyle::Flow);
+    root["controller"]["Q"] = q;
+    if (root["name"].IsDefined()) root["name"] = root["name"].as<std::string>() + "-optimized";
+    YAML::Emitter em;
+    em.SetDoublePrecision(10);
+    em << root;
+    std::ostringstream text;
+    text << "# " << a->scenario << " with Q optimised by magadcs optimize --method " << a->method
+         << " (thesis sec. 5.2.4):\n# cost " << r.cost0 << " -> " << r.cost << ", spectral radius "
+         << r.floquet0.spectral_radius << " -> " << r.floquet.spectral_radius << "\n"
+         << em.c_str() << "\n";
+    write_atomically(a->out, text.str());
+    std::cerr << "wrote " << a->out << "\n";
+    return 0;
+  };
+}
+
+}  // namespace magadcs::cli

@@ -1,0 +1,78 @@
+// Controller design for a scenario: the linear model, the gain (P-D or LQR), the Floquet check
+// of the periodic closed loop, and the linear simulations (thesis ch. 5, fig. 5.2).
+//
+// Conventions (thesis-errata items 2-6): Conventions::physical is the default: the scenario's
+// own field model, R as given (identity unless set), B in tesla, K = +R^-1 G-bar^T S with
+// M~ = -K x (item 3), the mapping with the sign of eq. 5.5 (item 2), the factor 1/2 of the
+// quaternion form (item 4). Conventions::thesis reproduces the printed gains: the same, but the
+// field is the tilted dipole of the scenario's coefficients at the epoch with the east longitude
+// taken as atan(h11 / g11) without quadrant correction (item 6: -71.57 deg for 1999.57 instead of
+// 108.43 deg), R = identity, one orbit from the epoch. It is applied to the scenario itself
+// (apply_thesis_conventions) so that design and simulation see the same field.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "magadcs/control/controller.hpp"
+#include "magadcs/control/floquet.hpp"
+#include "magadcs/control/linear_model.hpp"
+#include "magadcs/control/riccati.hpp"
+#include "magadcs/sim/simulator.hpp"
+
+namespace magadcs::control {
+
+enum class Conventions { physical, thesis };
+enum class LawKind { none, pd, lqr };
+
+struct DesignSpec {
+  LawKind kind = LawKind::none;
+  MomentLaw law = MomentLaw::mapping;
+  Conventions conventions = Conventions::physical;
+  StateForm form = StateForm::quaternion;  // the model the LQR is designed on
+  int orbits = 1;                          // span of G-bar and of the Floquet analysis
+  Eigen::Matrix3d Kp = Eigen::Matrix3d::Zero();  // P-D (eq. 5.40-5.41)
+  Eigen::Matrix3d Kd = Eigen::Matrix3d::Zero();
+  Mat6 Q = Mat6::Identity();                     // LQR weights (eq. 5.43)
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  std::optional<Mat36> K;  // LQR gains given on the quaternion state (no Riccati), e.g. optimised
+  double sample_period_s = 0.0;
+  FloquetOptions floquet;
+  bool floquet_check = true;  // false: the gain only (Design::floquet left empty)
+};
+
+struct Design {
+  LinearModel model;
+  Mat36 K;             // on the model's state (zero for no control)
+  Mat36 K_quaternion;  // on [q; q-dot]: what the nonlinear LQR feeds back
+  std::optional<CareResult> care;
+  FloquetResult floquet;            // of F - G(t) K over `orbits` periods
+  Mat6 A_lti;                       // F - G-bar K
+  Eigen::Matrix<std::complex<double>, 6, 1> lti_eigenvalues;
+};
+
+// The scenario with the thesis's design conventions applied to its field (see above). Throws
+// Error if the scenario has no spherical-harmonic coefficients to take the dipole from.
+sim::Scenario apply_thesis_conventions(const sim::Scenario& sc);
+
+// Validates the spec (Error naming the field: Q 6x6 symmetric PSD, R 3x3 SPD, gains finite,
+// orbits >= 1) and designs. Q and R are also checked by solve_care.
+Design design(const sim::Scenario& sc, const DesignSpec& spec);
+
+// The nonlinear-loop controller of a design: none, P-D (PdController with the spec's gains) or
+// LQR (LqrController with the gain on the quaternion state, Design::K_quaternion).
+std::unique_ptr<Controller> make_controller(const DesignSpec& spec, const Mat36& K_quaternion);
+
+enum class LinearKind {
+  lti,  // x' = (F - G-bar K) x
+  ltv,  // x' = (F - G(t) K) x  (eq. 5.48)
+};
+// The linear simulation of a design on the scenario's initial attitude, duration and output
+// rate, with the same outputs as the nonlinear simulator: q_bo and w_bo from the linear state,
+// the moment M of eq. 5.50 from M~ = -K x and the reference field; limits are not applied (a
+// linear model has none). Integrated by Dormand-Prince at the scenario's tolerances.
+sim::Result simulate_linear(const sim::Scenario& sc, const Design& d, LinearKind kind);
+
+}  // namespace magadcs::control

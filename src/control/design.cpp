@@ -1,0 +1,214 @@
+// Design for a scenario (thesis fig. 5.2): linear model -> gain -> Floquet -> linear runs.
+#include "magadcs/control/design.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <array>
+#include <boost/numeric/odeint.hpp>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "magadcs/attitude/dynamics.hpp"
+#include "magadcs/control/lqr.hpp"
+#include "magadcs/control/pd.hpp"
+#include "magadcs/error.hpp"
+#include "magadcs/field/dipole.hpp"
+#include "magadcs/orbit/orbital_frame.hpp"
+
+namespace magadcs::control {
+namespace {
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw Error("design: " + what);
+}
+
+Eigen::Matrix<std::complex<double>, 6, 1> eigenvalues(const Mat6& A) {
+  Eigen::EigenSolver<Mat6> es(A, false);
+  return es.eigenvalues();
+}
+
+}  // namespace
+
+sim::Scenario apply_thesis_conventions(const sim::Scenario& sc) {
+  if (!sc.field.model)
+    throw Error("conventions: thesis needs a spherical-harmonic model to take the tilted dipole from");
+  const double year = sc.epoch.decimal_year();
+  const field::DipoleParameters p = field::DipoleField::tilted(*sc.field.model, year, sc.field.options).parameters();
+  // thesis-errata items 1 and 6: the east longitude of eq. 2.42 taken as atan(h11 / g11),
+  // without the quadrant correction (g11 < 0 puts the true longitude in the other half-plane).
+  const double lon_slip = std::atan(p.m_hat_ecef.y() / p.m_hat_ecef.x());
+  sim::Scenario out = sc;
+  out.field.dipole = field::DipoleField::from_parameters(p.H0_T, p.coelevation_rad, lon_slip, 6371.2e3);
+  return out;
+}
+
+Design design(const sim::Scenario& sc, const DesignSpec& spec) {
+  require(spec.orbits >= 1, "orbits must be >= 1 (got " + std::to_string(spec.orbits) + ")");
+  LinearModelOptions mo;
+  mo.form = spec.form;
+  mo.law = spec.law;
+  mo.orbits = spec.orbits;
+  Design d{LinearModel(sc, mo), Mat36::Zero(), Mat36::Zero(), std::nullopt, {}, Mat6::Zero(), {}};
+  // theta = 2 q and theta-dot = w_bo = 2 q-dot to first order: gains on the Euler state act on
+  // the quaternion state doubled.
+  const double to_q = spec.form == StateForm::quaternion ? 1.0 : 2.0;
+  switch (spec.kind) {
+    case LawKind::none:
+      break;
+    case LawKind::pd: {
+      require(spec.Kp.allFinite() && spec.Kd.allFinite(), "P-D gains are not finite");
+      // u = -(Kp theta + Kd w_bo) (eq. 5.40): on [theta; theta-dot] the gain is [Kp Kd], on
+      // [q; q-dot] it is 2 [Kp Kd].
+      Mat36 K;
+      K << spec.Kp, spec.Kd;
+      d.K = (spec.form == StateForm::quaternion ? 2.0 : 1.0) * K;
+      d.K_quaternion = 2.0 * K;
+      break;
+    }
+    case LawKind::lqr: {
+      if (spec.K) {
+        require(spec.K->allFinite(), "K is not finite");
+        d.K_quaternion = *spec.K;
+        d.K = *spec.K / to_q;
+      } else {
+        d.care = solve_care(d.model.F(), d.model.G_bar(), spec.Q, spec.R);  // eq. 5.43-5.44
+        d.K = d.care->K;
+        d.K_quaternion = to_q * d.K;
+      }
+      break;
+    }
+  }
+  d.A_lti = d.model.F() - d.model.G_bar() * d.K;
+  d.lti_eigenvalues = eigenvalues(d.A_lti);
+  if (spec.floquet_check)
+    d.floquet = floquet(d.model.F(), d.model.input_fn(), d.K, d.model.t0_s(), d.model.period_s(), spec.floquet);
+  return d;
+}
+
+std::unique_ptr<Controller> make_controller(const DesignSpec& spec, const Mat36& K_quaternion) {
+  switch (spec.kind) {
+    case LawKind::none:
+      return std::make_unique<NoControl>();
+    case LawKind::pd:
+      return std::make_unique<PdController>(spec.Kp, spec.Kd, spec.law, spec.sample_period_s);
+    case LawKind::lqr:
+      return std::make_unique<LqrController>(K_quaternion, spec.law, spec.sample_period_s);
+  }
+  return std::make_unique<NoControl>();
+}
+
+sim::Result simulate_linear(const sim::Scenario& sc, const Design& d, LinearKind kind) {
+  namespace ode = boost::numeric::odeint;
+  require(std::isfinite(sc.duration_s) && sc.duration_s > 0.0, "duration must be positive");
+  require(std::isfinite(sc.output_step_s) && sc.output_step_s > 0.0, "output step must be positive");
+  const auto wall0 = std::chrono::steady_clock::now();
+  const LinearModel& m = d.model;
+  const ReferenceMotion& ref = m.reference();
+  const Inertia& I = sc.spacecraft.inertia;
+  const double wc = m.orbital_rate_radps();
+
+  // Initial state: w_bo from w_bi if the scenario gives the inertial rate (eq. 3.29).
+  const Quaternion q_bo0 = sc.q_bo0.normalized();
+  Eigen::Vector3d w_bo0 = sc.w0_radps;
+  if (sc.w0_frame == sim::RateFrame::body_inertial)
+    w_bo0 -= q_bo0.matrix() * orbit::w_oi_o_radps(sc.orbit0);
+  const Vec6 x0 = m.state_of(q_bo0, w_bo0);
+
+  using X = std::array<double, 6>;
+  long rhs = 0;
+  auto sys = [&](const X& xa, X& dx, double t) {
+    ++rhs;
+    const Eigen::Map<const Vec6> x(xa.data());
+    Eigen::Map<Vec6> out(dx.data());
+    if (kind == LinearKind::lti)
+      out = d.A_lti * x;
+    else
+      out = m.F() * x - m.G(t) * (d.K * x);  // eq. 5.48
+  };
+
+  sim::Result res;
+  sim::Summary& sum = res.summary;
+  std::optional<double> settle_start;
+  auto record = [&](double t, const X& xa) {
+    const Eigen::Map<const Vec6> x(xa.data());
+    sim::Sample s;
+    s.t_s = t;
+    m.attitude_of(x, s.q_bo, s.w_bo_radps);
+    const orbit::State st = ref.orbit().state(t);
+    const Eigen::Matrix3d R_oi = orbit::R_oi(st);
+    const Eigen::Matrix3d R_bo = s.q_bo.matrix();
+    s.q_bi = (s.q_bo * Quaternion::from_matrix(R_oi)).normalized();
+    s.w_bi_radps = s.w_bo_radps + R_bo * orbit::w_oi_o_radps(st);
+    s.euler123_rad = euler123_from_matrix(R_bo);
+    s.B_orbit_T = ref.B_orbit_T(t);
+    s.B_body_T = R_bo * s.B_orbit_T;
+    // M~ = -K x (eq. 5.49) mapped with the reference field (eq. 5.50), as the linear model has it
+    const Eigen::Vector3d u = -(d.K * x);
+    const Eigen::Vector3d& B = s.B_orbit_T;
+    s.M_cmd_Am2 = m.options().law == MomentLaw::mapping ? moment_from_mapping(u, B) : moment_from_torque(u, B);
+    s.M_applied_Am2 = s.M_cmd_Am2;
+    s.torque_mag_Nm = magnetic_torque(s.M_applied_Am2, B);
+    s.torque_gg_Nm = gravity_gradient_torque(I, R_bo.col(2), wc * wc);
+    s.pointing_error_rad = s.q_bo.angle_rad();
+    res.history.push_back(s);
+    if (sc.settling.angle_rad > 0.0) {
+      if (s.pointing_error_rad < sc.settling.angle_rad && s.w_bo_radps.norm() < sc.settling.rate_radps) {
+        if (!settle_start) settle_start = t;
+        if (!sum.settling_time_s && t - *settle_start >= sc.settling.hold_s) sum.settling_time_s = *settle_start;
+      } else {
+        settle_start.reset();
+        sum.settling_time_s.reset();
+      }
+    }
+  };
+
+  X x{};
+  for (int i = 0; i < 6; ++i) x[static_cast<std::size_t>(i)] = x0[i];
+  auto stepper = ode::make_dense_output(sc.integrator.atol, sc.integrator.rtol, ode::runge_kutta_dopri5<X>());
+  stepper.initialize(x, 0.0, std::min(sc.integrator.step_s, sc.output_step_s));
+  record(0.0, x);
+  long k = 1;
+  const double tend = sc.duration_s;
+  while (true) {
+    const double t_out = std::min(static_cast<double>(k) * sc.output_step_s, tend);
+    while (stepper.current_time() < t_out) {
+      stepper.do_step(std::ref(sys));
+      ++sum.steps;
+    }
+    X xo{};
+    stepper.calc_state(t_out, xo);
+    record(t_out, xo);
+    if (!std::isfinite(xo[0])) throw Error("linear simulation: the state is not finite at t = " + std::to_string(t_out) + " s");
+    if (sc.settling.stop && sum.settling_time_s) {
+      sum.stopped_by_event = true;
+      break;
+    }
+    if (t_out >= tend) break;
+    ++k;
+  }
+
+  const sim::Sample& last = res.history.back();
+  sum.final_time_s = last.t_s;
+  sum.final_error_rad = last.pointing_error_rad;
+  sum.final_rate_radps = last.w_bo_radps.norm();
+  auto kinetic = [&](const sim::Sample& s) { return 0.5 * s.w_bi_radps.dot(I.matrix() * s.w_bi_radps); };
+  sum.initial_kinetic_energy_J = kinetic(res.history.front());
+  sum.final_kinetic_energy_J = kinetic(last);
+  double sq = 0.0;
+  for (std::size_t i = 0; i < res.history.size(); ++i) {
+    const Eigen::Vector3d mm = res.history[i].M_applied_Am2;
+    sum.peak_moment_Am2 = sum.peak_moment_Am2.cwiseMax(mm.cwiseAbs());
+    sum.peak_moment_norm_Am2 = std::max(sum.peak_moment_norm_Am2, mm.norm());
+    sq += mm.squaredNorm();
+    if (i > 0) {
+      const double dt = res.history[i].t_s - res.history[i - 1].t_s;
+      sum.moment_squared_integral += 0.5 * dt * (mm.squaredNorm() + res.history[i - 1].M_applied_Am2.squaredNorm());
+    }
+  }
+  sum.rms_moment_norm_Am2 = std::sqrt(sq / static_cast<double>(res.history.size()));
+  sum.rhs_evaluations = rhs;
+  sum.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return res;
+}
+
+}  // namespace magadcs::control
