@@ -7,8 +7,11 @@
 // times exclude interpreter start-up), on a shorter span.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
+#include <limits>
 #include <cstdlib>
 #include <memory>
 #include <regex>
@@ -47,17 +50,30 @@ const control::PdController& peer_law() {
   return pd;
 }
 
+double cpu_now_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// Wall time per simulated day (the ratios to the peers, whose own clocks are wall clocks), and
+// the thread's CPU time per simulated day, the smallest of the iterations: on this shared
+// machine CPU time hardly moves with the load, so it is the figure to compare versions by.
 void run_magadcs(benchmark::State& state, sim::Scenario sc) {
   double wall = 0.0;
+  double cpu_min = std::numeric_limits<double>::infinity();
   long n = 0;
   for (auto _ : state) {
+    const double c0 = cpu_now_s();
     const sim::Result r = sim::simulate(sc, peer_law());
+    cpu_min = std::min(cpu_min, cpu_now_s() - c0);
     benchmark::DoNotOptimize(r.history.back().q_bi);
     wall += r.summary.wall_time_s;
     ++n;
   }
   state.counters["s_per_sim_s"] = wall / static_cast<double>(n) / sc.duration_s;
   state.counters["s_per_sim_day"] = wall / static_cast<double>(n) / sc.duration_s * 86400.0;
+  state.counters["cpu_min_s_per_sim_day"] = cpu_min / sc.duration_s * 86400.0;
 }
 
 void BM_magadcs_rk4_1s_dipole(benchmark::State& state) {

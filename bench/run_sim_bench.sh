@@ -3,7 +3,8 @@
 # docs/PERFORMANCE.md) and prints the wall time per simulated day of each case and the ratios
 # to the peers, all from the same run.
 #
-# Usage: bench/run_sim_bench.sh [BUILD_DIR]   (default: build/release, then build)
+# Usage: bench/run_sim_bench.sh [BUILD_DIR [BENCHMARK_ARGS...]]   (default: build/release, then build)
+# The load average before and after is printed: the machine is shared, and wall times follow it.
 # Installs the peers' packages first (tools/bootstrap.sh --with-peers).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
@@ -18,18 +19,23 @@ fi
 [[ -n $build && -x $build/bench/bench_sim ]] || { echo "run_sim_bench.sh: build bench_sim first (tools/test.sh builds it)" >&2; exit 2; }
 json=$(mktemp "${TMPDIR:-/tmp}/bench_sim.XXXXXX.json")
 trap 'rm -f "$json"' EXIT
-"$build/bench/bench_sim" --benchmark_out="$json" --benchmark_out_format=json
+echo "load before: $(cut -d' ' -f1-3 /proc/loadavg)"
+"$build/bench/bench_sim" --benchmark_out="$json" --benchmark_out_format=json "${@:2}"
+echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"
 /usr/bin/python3 - "$json" <<'PY'
 import json, sys
 doc = json.load(open(sys.argv[1]))
 day = {}
+cpu = {}
 for b in doc["benchmarks"]:
     if b.get("error_occurred"):
         print("skipped:", b["name"], b.get("error_message", "")); continue
     day[b["name"].split("/")[0]] = b["s_per_sim_day"]
-print("\n%-36s %14s" % ("case", "s / sim. day"))
+    if "cpu_min_s_per_sim_day" in b:
+        cpu[b["name"].split("/")[0]] = b["cpu_min_s_per_sim_day"]
+print("\n%-36s %14s %18s" % ("case", "s / sim. day", "min CPU s / day"))
 for k, v in day.items():
-    print("%-36s %14.4f" % (k, v))
+    print("%-36s %14.4f %18s" % (k, v, "%.4f" % cpu[k] if k in cpu else ""))
 def ratio(a, b):
     if a in day and b in day:
         print("%-58s %10.0fx" % (b + " / " + a, day[b] / day[a]))

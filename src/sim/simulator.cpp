@@ -8,12 +8,14 @@
 #endif
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <array>
 #include <boost/numeric/odeint.hpp>
 #include <chrono>
 #include <cmath>
 #include <limits>
 
+#include "magadcs/control/pd.hpp"
 #include "magadcs/error.hpp"
 #include "magadcs/orbit/orbital_frame.hpp"
 #include "magadcs/orbit/propagator.hpp"
@@ -37,6 +39,50 @@ struct Eval {
   double mu_r3 = 0.0;
 };
 
+// q_bo from R_bo by Shepperd's method, the branches and the sign of Quaternion::from_matrix
+// (eq. 3.26-3.27 are its q4 branch) without its checks: the right-hand side's R_bo is a product
+// of two rotation matrices, finite whenever the state is (a non-finite state is caught after
+// the step). Inline: a tumbling body changes branch often, so all four are here.
+using M3 = std::array<std::array<double, 3>, 3>;  // a 3x3 matrix as plain scalars, R[row][col]
+
+inline Quaternion shepperd(const M3& R) {
+  const double tr = R[0][0] + R[1][1] + R[2][2];
+  const double d0 = 1.0 + 2.0 * R[0][0] - tr, d1 = 1.0 + 2.0 * R[1][1] - tr, d2 = 1.0 + 2.0 * R[2][2] - tr,
+               d3 = 1.0 + tr;
+  int k = 0;
+  double dk = d0;
+  if (d1 > dk) {
+    k = 1;
+    dk = d1;
+  }
+  if (d2 > dk) {
+    k = 2;
+    dk = d2;
+  }
+  if (d3 > dk) {
+    k = 3;
+    dk = d3;
+  }
+  const double s = std::sqrt(std::max(dk, 0.0));  // = 2 |q_k|
+  const double f = 0.5 / s;                      // 1 / (4 |q_k|)
+  double q1, q2, q3, q4;
+  switch (k) {
+    case 3:
+      q1 = (R[1][2] - R[2][1]) * f, q2 = (R[2][0] - R[0][2]) * f, q3 = (R[0][1] - R[1][0]) * f, q4 = 0.5 * s;
+      break;
+    case 0:
+      q1 = 0.5 * s, q2 = (R[0][1] + R[1][0]) * f, q3 = (R[0][2] + R[2][0]) * f, q4 = (R[1][2] - R[2][1]) * f;
+      break;
+    case 1:
+      q1 = (R[0][1] + R[1][0]) * f, q2 = 0.5 * s, q3 = (R[1][2] + R[2][1]) * f, q4 = (R[2][0] - R[0][2]) * f;
+      break;
+    default:
+      q1 = (R[0][2] + R[2][0]) * f, q2 = (R[1][2] + R[2][1]) * f, q3 = 0.5 * s, q4 = (R[0][1] - R[1][0]) * f;
+      break;
+  }
+  return q4 < 0.0 ? Quaternion(-q1, -q2, -q3, -q4) : Quaternion(q1, q2, q3, q4);
+}
+
 class Plant {
  public:
   Plant(const Scenario& sc, control::Controller& ctrl, double theta0, double year0)
@@ -47,13 +93,40 @@ class Plant {
             (sc.spacecraft.limits.max_Am2.array() > 0.0 && sc.spacecraft.limits.max_Am2.array().isFinite())
                 .any()),
         theta0_(theta0),
-        year0_(year0) {}
+        year0_(year0),
+        fast_(!(continuous_ && ctrl.needs_field_rate())),
+        pd_(dynamic_cast<control::PdController*>(&ctrl)),
+        half_step_s_(sc.integrator.method == Integrator::rk4 ? 0.5 * sc.integrator.step_s
+                                                              : std::numeric_limits<double>::quiet_NaN()),
+        half_c_(std::cos(sc.field.earth_rate_radps * half_step_s_)),
+        half_s_(std::sin(sc.field.earth_rate_radps * half_step_s_)),
+        diagonal_(sc.spacecraft.inertia.is_diagonal()),
+        j2_(sc.j2),
+        gg_(sc.gravity_gradient),
+        mu_(sc.mu),
+        res_(sc.spacecraft.residual_dipole_Am2) {
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        I_[i][j] = sc.spacecraft.inertia.matrix()(i, j);
+        Iinv_[i][j] = sc.spacecraft.inertia.inverse()(i, j);
+      }
+  }
 
-  Eigen::Vector3d field_eci(double t, const Eigen::Vector3d& r) {
+  [[gnu::always_inline]] Eigen::Vector3d field_eci(double t, const Eigen::Vector3d& r) {
     if (t != trig_t_) {  // the Earth rotation angle (eq. 3.19), cached per time: RK stages share times
-      const double th = theta0_ + sc_.field.earth_rate_radps * t;
-      trig_c_ = std::cos(th);
-      trig_s_ = std::sin(th);
+      if (t - trig_t_ == half_step_s_ && trig_chain_ < 8) {
+        // RK4 moves by half steps: turn the cached angle by the half step's (rounding 1e-16 per
+        // turn; a fresh sine and cosine every ninth time keeps it from adding up)
+        const double c = trig_c_ * half_c_ - trig_s_ * half_s_;
+        trig_s_ = trig_s_ * half_c_ + trig_c_ * half_s_;
+        trig_c_ = c;
+        ++trig_chain_;
+      } else {
+        const double th = theta0_ + sc_.field.earth_rate_radps * t;
+        trig_c_ = std::cos(th);
+        trig_s_ = std::sin(th);
+        trig_chain_ = 0;
+      }
       trig_t_ = t;
     }
     const double c = trig_c_, s = trig_s_;
@@ -124,7 +197,11 @@ class Plant {
     e.g_mag = magnetic_torque(e.M_app + sc_.spacecraft.residual_dipole_Am2, e.B_b);  // eq. 3.45
   }
 
-  void operator()(const X& x, X& dx, double t) {
+  [[gnu::always_inline]] void operator()(const X& x, X& dx, double t) {
+    if (fast_) {
+      rhs_fast(t, x, dx);
+      return;
+    }
     Eval e;
     evaluate(t, x, e);
     const Eigen::Vector4d qd = quaternion_rate({x[0], x[1], x[2], x[3]}, e.w_bi);  // eq. 3.42
@@ -136,6 +213,101 @@ class Plant {
       dx[static_cast<std::size_t>(7 + i)] = x[static_cast<std::size_t>(10 + i)];
       dx[static_cast<std::size_t>(10 + i)] = e.a_grav[i];
     }
+  }
+
+  // The right-hand side alone, fused, for everything but a continuous controller that asks
+  // for dB/dt (which takes evaluate()): the equations of evaluate() in scalars, inline, with no
+  // Eval record and no checks on the way (a non-finite state is caught after the step by
+  // normalise(); the controller checks its field). The orbit's part depends on r, v and t only,
+  // so the processor overlaps it with the attitude's chain.
+  [[gnu::always_inline]] void rhs_fast(double t, const X& x, X& dx) {
+    ++rhs_;
+    const double q1 = x[0], q2 = x[1], q3 = x[2], q4 = x[3];
+    const double w1 = x[4], w2 = x[5], w3 = x[6];
+    const double rx = x[7], ry = x[8], rz = x[9], vx = x[10], vy = x[11], vz = x[12];
+    // orbital frame (sec. 3.2.1): o3 = -r/|r|, o2 = -h/|h|, o1 = o2 x o3
+    const double hx = ry * vz - rz * vy, hy = rz * vx - rx * vz, hz = rx * vy - ry * vx;
+    const double r2 = rx * rx + ry * ry + rz * rz;
+    const double inv_r = 1.0 / std::sqrt(r2);
+    const double hn = std::sqrt(hx * hx + hy * hy + hz * hz);
+    const double inv_h = 1.0 / hn;
+    const double mu_r3 = mu_ * inv_r * inv_r * inv_r;
+    const double o2x = -inv_h * hx, o2y = -inv_h * hy, o2z = -inv_h * hz;
+    const double o3x = -inv_r * rx, o3y = -inv_r * ry, o3z = -inv_r * rz;
+    const double o1x = o2y * o3z - o2z * o3y, o1y = o2z * o3x - o2x * o3z, o1z = o2x * o3y - o2y * o3x;
+    double ax, ay, az, woy, woz = 0.0;
+    if (j2_) {
+      const Eigen::Vector3d r(rx, ry, rz), v(vx, vy, vz);
+      const Eigen::Vector3d a = orbit::gravity_accel_eci(r, true, mu_);
+      const Eigen::Vector3d wo = orbit::w_oi_o_radps({r, v}, Eigen::Vector3d(a + mu_r3 * r));
+      ax = a.x(), ay = a.y(), az = a.z(), woy = wo.y(), woz = wo.z();
+    } else {
+      ax = -mu_r3 * rx, ay = -mu_r3 * ry, az = -mu_r3 * rz;  // eq. 3.12
+      woy = -hn / r2;                                        // eq. 5.15 with the true rate
+    }
+    const Eigen::Vector3d B_i = field_eci(t, Eigen::Vector3d(rx, ry, rz));
+    // R_bi of the (not yet renormalised) stage quaternion: eq. 3.24 divided by |q|^2
+    const double sc = 1.0 / (q1 * q1 + q2 * q2 + q3 * q3 + q4 * q4);
+    const double d = (q4 * q4 - q1 * q1 - q2 * q2 - q3 * q3) * sc;
+    const double tw = 2.0 * sc;
+    const double R[3][3] = {{d + tw * q1 * q1, tw * (q1 * q2 + q4 * q3), tw * (q1 * q3 - q4 * q2)},
+                            {tw * (q2 * q1 - q4 * q3), d + tw * q2 * q2, tw * (q2 * q3 + q4 * q1)},
+                            {tw * (q3 * q1 + q4 * q2), tw * (q3 * q2 - q4 * q1), d + tw * q3 * q3}};
+    // R_bo = R_bi R_oi^T: its columns are the orbital axes in body components
+    M3 Rbo;
+    for (int i = 0; i < 3; ++i) {
+      Rbo[i][0] = R[i][0] * o1x + R[i][1] * o1y + R[i][2] * o1z;
+      Rbo[i][1] = R[i][0] * o2x + R[i][1] * o2y + R[i][2] * o2z;
+      Rbo[i][2] = R[i][0] * o3x + R[i][1] * o3y + R[i][2] * o3z;
+    }
+    const double bx = R[0][0] * B_i.x() + R[0][1] * B_i.y() + R[0][2] * B_i.z();
+    const double by = R[1][0] * B_i.x() + R[1][1] * B_i.y() + R[1][2] * B_i.z();
+    const double bz = R[2][0] * B_i.x() + R[2][1] * B_i.y() + R[2][2] * B_i.z();
+    // w_bo = w_bi - R_bo w_oi_o (eq. 3.29)
+    const double wb1 = w1 - Rbo[0][1] * woy - Rbo[0][2] * woz, wb2 = w2 - Rbo[1][1] * woy - Rbo[1][2] * woz,
+                 wb3 = w3 - Rbo[2][1] * woy - Rbo[2][2] * woz;
+    Eigen::Vector3d M = held_;
+    if (continuous_) {
+      control::Measurement m;
+      m.t_s = t;
+      m.q_bo = shepperd(Rbo);
+      m.w_bo_radps = {wb1, wb2, wb3};
+      m.w_bi_radps = {w1, w2, w3};
+      m.B_body_T = {bx, by, bz};
+      M = pd_ != nullptr ? pd_->command(m) : ctrl_.command(m);  // a final class: no virtual call
+    }
+    if (limited_) M = control::apply_limits(M, sc_.spacecraft.limits);
+    const double mx = M.x() + res_.x(), my = M.y() + res_.y(), mz = M.z() + res_.z();
+    // torques: M x B (eq. 3.45) and 3 mu/r^3 o3 x I o3 (eq. 3.43), o3 the nadir in body axes
+    double g1 = my * bz - mz * by, g2 = mz * bx - mx * bz, g3 = mx * by - my * bx;
+    if (gg_) {
+      const double n1 = Rbo[0][2], n2 = Rbo[1][2], n3 = Rbo[2][2];
+      const double i1 = I_[0][0] * n1 + I_[0][1] * n2 + I_[0][2] * n3;
+      const double i2 = I_[1][0] * n1 + I_[1][1] * n2 + I_[1][2] * n3;
+      const double i3 = I_[2][0] * n1 + I_[2][1] * n2 + I_[2][2] * n3;
+      const double k = 3.0 * mu_r3;
+      g1 += k * (n2 * i3 - n3 * i2), g2 += k * (n3 * i1 - n1 * i3), g3 += k * (n1 * i2 - n2 * i1);
+    }
+    // Euler's equations (eq. 3.34) and the kinematics (eq. 3.42)
+    if (diagonal_) {  // eq. 3.35
+      dx[4] = ((I_[1][1] - I_[2][2]) * w2 * w3 + g1) * Iinv_[0][0];
+      dx[5] = ((I_[2][2] - I_[0][0]) * w3 * w1 + g2) * Iinv_[1][1];
+      dx[6] = ((I_[0][0] - I_[1][1]) * w1 * w2 + g3) * Iinv_[2][2];
+    } else {
+      const double h1 = I_[0][0] * w1 + I_[0][1] * w2 + I_[0][2] * w3;
+      const double h2 = I_[1][0] * w1 + I_[1][1] * w2 + I_[1][2] * w3;
+      const double h3 = I_[2][0] * w1 + I_[2][1] * w2 + I_[2][2] * w3;
+      const double e1 = g1 - (w2 * h3 - w3 * h2), e2 = g2 - (w3 * h1 - w1 * h3), e3 = g3 - (w1 * h2 - w2 * h1);
+      dx[4] = Iinv_[0][0] * e1 + Iinv_[0][1] * e2 + Iinv_[0][2] * e3;
+      dx[5] = Iinv_[1][0] * e1 + Iinv_[1][1] * e2 + Iinv_[1][2] * e3;
+      dx[6] = Iinv_[2][0] * e1 + Iinv_[2][1] * e2 + Iinv_[2][2] * e3;
+    }
+    dx[0] = 0.5 * (q4 * w1 - q3 * w2 + q2 * w3);
+    dx[1] = 0.5 * (q3 * w1 + q4 * w2 - q1 * w3);
+    dx[2] = 0.5 * (-q2 * w1 + q1 * w2 + q4 * w3);
+    dx[3] = 0.5 * (-q1 * w1 - q2 * w2 - q3 * w3);
+    dx[7] = vx, dx[8] = vy, dx[9] = vz;
+    dx[10] = ax, dx[11] = ay, dx[12] = az;
   }
 
   void sample(double t, const X& x) {
@@ -153,18 +325,49 @@ class Plant {
   bool limited_;
   double theta0_;
   double year0_;
+  bool fast_;
+  control::PdController* pd_;  // the P-D law, called without the virtual dispatch
   Eigen::Vector3d held_ = Eigen::Vector3d::Zero();
   long rhs_ = 0;
   double trig_t_ = std::numeric_limits<double>::quiet_NaN();
   double trig_c_ = 1.0;
   double trig_s_ = 0.0;
+  int trig_chain_ = 0;
+  double half_step_s_;  // RK4's half step (NaN for the adaptive methods)
+  double half_c_, half_s_;  // cos, sin of the Earth's turn in half_step_s_
+  // the scenario's constants, copied for the fused right-hand side
+  bool diagonal_;  // principal body axes
+  bool j2_;
+  bool gg_;
+  double mu_;
+  Eigen::Vector3d res_;          // residual dipole [A m^2]
+  double I_[3][3]{}, Iinv_[3][3]{};  // inertia [kg m^2] and its inverse
 };
 
 void normalise(X& x) {
   const double n = std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3]);
   if (!std::isfinite(n) || n == 0.0)
     throw Error("simulation diverged: the attitude quaternion is not finite");
-  for (int i = 0; i < 4; ++i) x[static_cast<std::size_t>(i)] /= n;
+  const double inv = 1.0 / n;
+  for (int i = 0; i < 4; ++i) x[static_cast<std::size_t>(i)] *= inv;
+}
+
+// One classic Runge-Kutta step, the tableau and the order of operations of Boost.Odeint's
+// runge_kutta4 (stage states x + dt/2 k1, x + dt/2 k2, x + dt k3 at t + dt/2, t + dt/2, t + dt;
+// x + dt/6 k1 + dt/3 k2 + dt/3 k3 + dt/6 k4), written out so that the right-hand side inlines
+// into it (tests/sim pins it against scipy's RK4 and against odeint's DOPRI5 and RKF78).
+void rk4_step(Plant& f, X& x, double t, double dt) {
+  X k1, k2, k3, k4, xt;
+  const double dt2 = dt / 2, dt3 = dt / 3, dt6 = dt / 6;
+  const double th = t + dt2;
+  f(x, k1, t);
+  for (std::size_t i = 0; i < x.size(); ++i) xt[i] = x[i] + dt2 * k1[i];
+  f(xt, k2, th);
+  for (std::size_t i = 0; i < x.size(); ++i) xt[i] = x[i] + dt2 * k2[i];
+  f(xt, k3, th);
+  for (std::size_t i = 0; i < x.size(); ++i) xt[i] = x[i] + dt * k3[i];
+  f(xt, k4, t + dt);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = x[i] + dt6 * k1[i] + dt3 * k2[i] + dt3 * k3[i] + dt6 * k4[i];
 }
 
 void require(bool ok, const std::string& what) {
@@ -274,7 +477,6 @@ Result simulate(const Scenario& sc, const control::Controller& controller) {
   res.history.reserve(static_cast<std::size_t>(std::min(sc.duration_s / sc.output_step_s, 1e6)) + 2);
   record(0.0);
 
-  ode::runge_kutta4<X> rk4;
   auto dopri = ode::make_controlled<ode::runge_kutta_dopri5<X>>(sc.integrator.atol, sc.integrator.rtol);
   auto rkf = ode::make_controlled<ode::runge_kutta_fehlberg78<X>>(sc.integrator.atol, sc.integrator.rtol);
   double dt_try = sc.integrator.step_s;
@@ -288,7 +490,7 @@ Result simulate(const Scenario& sc, const control::Controller& controller) {
       const double room = t_stop - t;
       if (sc.integrator.method == Integrator::rk4) {
         const double h = std::min(sc.integrator.step_s, room);
-        rk4.do_step(std::ref(plant), x, t, h);
+        rk4_step(plant, x, t, h);
         t = (h == room) ? t_stop : t + h;
         normalise(x);
         ++sum.steps;
