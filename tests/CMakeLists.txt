@@ -34,3 +34,4 @@ target_compile_definitions(magadcs_tests PRIVATE
 gtest_discover_tests(magadcs_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 add_subdirectory(cli)
+add_subdirectory(report)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# The main job: install what is missing, build, and run. Until the orbit, simulator and
-# control-design layers land, it evaluates the geomagnetic field along a sample of points under
-# the HokieSat orbit at the thesis's epoch (examples/hokiesat_field_sample.csv).
+# The main job: install what is missing, build, and run the HokieSat scenario of the thesis
+# (sec. 6.1, 6.3.2) end to end: LQR design, Floquet check, linear and nonlinear simulations,
+# and the HTML report, whose location it prints (out/hokiesat/report.html).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$root/tools/bootstrap.sh"
@@ -9,5 +9,6 @@ build="$root/build/release"
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DMAGADCS_BUILD_TESTS=OFF \
       -DMAGADCS_BUILD_BENCH=OFF >/dev/null
 cmake --build "$build" --target magadcs_cli
-echo "magadcs field --input examples/hokiesat_field_sample.csv   (model chosen by date: thesis-b1)" >&2
-"$build/magadcs" field --input "$root/examples/hokiesat_field_sample.csv"
+mkdir -p "$root/out"
+echo "magadcs run -o out/hokiesat   (the built-in HokieSat scenario)" >&2
+"$build/magadcs" run -o "$root/out/hokiesat"

@@ -1,0 +1,9 @@
+# The report (tools/report): the page from a synthetic fixture and its failure cases, and the
+# main job's real report checked in headless Chromium. Exit code 77 = skipped (no Chromium).
+add_test(NAME report.make  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_report_test.sh make  /usr/bin/python3)
+add_test(NAME report.check COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_report_test.sh check /usr/bin/python3)
+add_test(NAME report.main_job
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_main_job_test.sh $<TARGET_FILE:magadcs_cli> ${PROJECT_SOURCE_DIR} ok)
+add_test(NAME report.bad_input
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_main_job_test.sh $<TARGET_FILE:magadcs_cli> ${PROJECT_SOURCE_DIR} bad)
+set_tests_properties(report.make report.check report.main_job report.bad_input PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)

@@ -1,0 +1,48 @@
+#!/bin/sh
+# The main job's report, end to end: `magadcs run` (the built-in HokieSat scenario) writes a
+# report that headless Chromium renders with every image loaded and every table filled
+# (tools/report/check_report.py). Then the bad-input cases of `run` and `reproduce`: a missing
+# scenario, a malformed one, an output folder whose parent is missing or not writable: each
+# exits non-zero with a message naming it, and leaves no report and no temporary folder behind.
+#   run_main_job_test.sh MAGADCS SOURCE_DIR [ok|bad]
+set -u
+magadcs=$1
+src=$2
+what=${3:-ok}
+py=/usr/bin/python3
+tmp=$(mktemp -d)
+trap 'chmod -R u+w "$tmp" 2>/dev/null; rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+if [ "$what" = ok ]; then
+  "$magadcs" run -o "$tmp/hokiesat" >"$tmp/out.txt" 2>"$tmp/err.txt" || { cat "$tmp/err.txt"; fail "magadcs run exited $?"; }
+  grep -q "report: $tmp/hokiesat/report.html" "$tmp/out.txt" || fail "magadcs run did not print the report's location"
+  [ -f "$tmp/hokiesat/report.html" ] && [ -f "$tmp/hokiesat/cases.json" ] || fail "no report.html / cases.json"
+  grep -q '"verdict"' "$tmp/hokiesat/cases.json" || fail "cases.json has no verdicts"
+  if ! command -v chromium >/dev/null 2>&1; then echo "SKIP: chromium absent (Debian package chromium)"; exit 77; fi
+  "$py" "$src/tools/report/check_report.py" "$tmp/hokiesat/report.html" || fail "report check failed"
+  exit 0
+fi
+
+# bad input: each must fail with the name in the message and leave nothing behind
+expect_fail() {  # name pattern command...
+  name=$1; pat=$2; shift 2
+  if "$@" >"$tmp/o.txt" 2>"$tmp/e.txt"; then fail "$name: exited 0"; fi
+  grep -q -- "$pat" "$tmp/e.txt" || { cat "$tmp/e.txt" >&2; fail "$name: message lacks '$pat'"; }
+}
+mkdir -p "$tmp/w"
+expect_fail missing "nosuch.yaml" "$magadcs" run "$tmp/nosuch.yaml" -o "$tmp/w/r1"
+printf 'name: x\nepoch: [1\n' >"$tmp/bad.yaml"
+expect_fail malformed "bad.yaml:" "$magadcs" run "$tmp/bad.yaml" -o "$tmp/w/r2"
+printf 'name: x\nepoch: 1999-07-27T02:51:34.6\norbit: {elements: {a_km: 6764.44, e: 0.001, i_deg: 51.6}}\nspacecraft: {inertia_kgm2: [1, 1.4, 0.6]}\nattitude: {q_bo: [0, 0, 0, 1]}\ncontroller: {type: lqr, Q: [1, 1, 1]}\nduration_s: 100\n' >"$tmp/badq.yaml"
+expect_fail bad_Q "controller.Q" "$magadcs" run "$tmp/badq.yaml" -o "$tmp/w/r3"
+expect_fail no_parent "does not exist" "$magadcs" run -o "$tmp/nowhere/deeper/r4"
+mkdir -p "$tmp/ro"; chmod a-w "$tmp/ro"
+if [ "$(id -u)" != 0 ]; then
+  expect_fail unwritable "not writable" "$magadcs" run -o "$tmp/ro/r5"
+fi
+expect_fail unknown_case "unknown thesis case" "$magadcs" reproduce --case 9.9 -o "$tmp/w/r6"
+expect_fail reproduce_no_parent "does not exist" "$magadcs" reproduce --case 6.2-none-6deg --orbits 0.2 -o "$tmp/nowhere/r7"
+left=$(find "$tmp/w" "$tmp/ro" -mindepth 1)
+[ -z "$left" ] || fail "left behind: $left"
+exit 0
