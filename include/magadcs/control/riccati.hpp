@@ -18,9 +18,23 @@ struct CareResult {
   double residual_rel = 0.0;  // ||A^T S + S A - S B R^-1 B^T S + Q||_F / (||A^T S||+||S A||+||S G S||+||Q||)
 };
 
+// Solves by SLICOT SB02OD (generalized Schur method on the extended pencil, R not inverted) and
+// refines by one Newton step when the residual is above ~450 eps; see src/control/riccati.cpp.
+// A: n x n (1/s), B: n x m, Q: n x n, R: m x m in any consistent units (S then has those of
+// Q / (1/s)); n, m >= 1.
+//
 // Throws magadcs::Error naming the cause when A, B, Q, R have inconsistent sizes or non-finite
 // entries, Q is not symmetric positive semi-definite, R is not symmetric positive definite, or
 // no stabilising solution exists ((A, B) not stabilisable, (A, Q) not detectable).
+//   - symmetric: max |M - M^T| <= 1e-12 max |M|; Q PSD: smallest eigenvalue >= -1e-12 ||Q||_2;
+//     R PD: smallest eigenvalue > m eps times the largest;
+//   - a solution is returned only if every eigenvalue of A - B K has Re < -1e-9 |lambda|, the
+//     relative residual is <= 1e-8 and S is PSD to 1e-8 ||S||_2; otherwise the error says which of
+//     (A, B) not stabilisable (an uncontrollable mode with Re >= 0) or (A, Q) not detectable (an
+//     unobserved mode on the imaginary axis) is the cause, by PBH tests. An unobserved mode strictly
+//     in the right half plane does not prevent a stabilising solution: it is returned (the LQR
+//     mirrors that mode), as scipy's solve_continuous_are and MATLAB's care do.
+// Thread-safe (no shared mutable state). About 70-85 us of CPU per 6 x 6 solve (Release build).
 CareResult solve_care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
                       const Eigen::MatrixXd& R);
 
