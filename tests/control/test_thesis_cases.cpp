@@ -115,3 +115,140 @@ TEST(ThesisCases, PhysicalDesignDiffersFromPrinted) {
 
 }  // namespace
 }  // namespace magadcs::control
+
+// ---- The cases of sec. 6.2-6.6 as magadcs finds them (physical conventions, initial rates read
+// as w_bo in deg/s, thesis-errata item 7; 20 orbits unless the case says otherwise). What each
+// asserts is the verdict magadcs reaches and the physics that must go with it: a Floquet radius
+// below 1 where the periodic linear loop converges, above 1 where it diverges, exactly 1 with no
+// control (the monodromy of an undamped conservative linear system is symplectic); settling
+// inside the run for converging cases; the optimised Q (eq. 6.13, 6.16) better than its start
+// (eq. 6.12, 6.15). docs/thesis.md compares each with the thesis's verdict.
+
+#include "magadcs/reproduce/thesis.hpp"
+
+namespace magadcs::reproduce {
+namespace {
+
+using control::Conventions;
+
+CaseRun physical(const std::string& id) {
+  RunOptions o;
+  o.lti = false;
+  return run_case(thesis_case(id), Conventions::physical, RateReading::w_bo_degps, o);
+}
+
+void expect_verdicts(const CaseRun& r, Verdict ltv, Verdict nl) {
+  ASSERT_TRUE(r.ltv && r.nonlinear && r.design);
+  EXPECT_EQ(to_string(r.ltv->verdict), to_string(ltv)) << r.id;
+  EXPECT_EQ(to_string(r.nonlinear->verdict), to_string(nl)) << r.id;
+  if (ltv == Verdict::converges) EXPECT_LT(r.design->floquet.spectral_radius, 1.0) << r.id;
+  if (ltv == Verdict::converges || nl == Verdict::converges) {
+    EXPECT_TRUE(r.nonlinear->result.summary.settling_time_s.has_value()) << r.id;
+  }
+}
+
+double max_q_diff(const CaseRun& r) {
+  double d = 0.0;
+  for (std::size_t k = 0; k < r.nonlinear->result.history.size(); ++k)
+    d = std::max(d, (r.nonlinear->result.history[k].q_bo.canonical().vec() -
+                     r.ltv->result.history[k].q_bo.canonical().vec()).norm());
+  return d;
+}
+
+// Sec. 6.2 (figures 6.1-6.2): no control, the gravity-gradient-stable body librates (neither
+// damps nor runs away); the monodromy's multipliers lie on the unit circle (to 1e-9); the linear
+// and nonlinear histories part, less at 6 deg than at 14 deg (the thesis's observation).
+TEST(ThesisCases, NoControlLibrates) {
+  const CaseRun r14 = physical("6.2-none-14deg"), r6 = physical("6.2-none-6deg");
+  for (const CaseRun* r : {&r14, &r6}) {
+    expect_verdicts(*r, Verdict::oscillates, Verdict::oscillates);
+    EXPECT_NEAR(r->design->floquet.spectral_radius, 1.0, 1e-9);
+    EXPECT_EQ(r->nonlinear->result.summary.peak_moment_norm_Am2, 0.0);
+  }
+  const double d14 = max_q_diff(r14), d6 = max_q_diff(r6);
+  std::cout << "sec. 6.2: max |q_lin - q_nl| 14 deg " << d14 << ", 6 deg " << d6 << "\n";
+  EXPECT_LT(d6, 0.5 * d14);
+}
+
+// Sec. 6.3.1 / 6.4.1: the P-D law of eq. 5.40 (a torque, projected by eq. 4.13) with the gains of
+// eq. 6.5. The non-gravity-gradient body is unstable in the periodic loop (Floquet radius far
+// above 1) and in the nonlinear one, as the thesis finds for the nonlinear; the gravity-gradient
+// body neither settles nor runs away within 20 orbits on the IGRF table, and does settle under
+// the thesis's conventions, which reproduces the thesis's verdict.
+TEST(ThesisCases, PdGravityGradientAndNot) {
+  const CaseRun gg = physical("6.3.1-pd-gg");
+  expect_verdicts(gg, Verdict::oscillates, Verdict::oscillates);
+  EXPECT_LT(gg.design->floquet.spectral_radius, 1.0);
+  RunOptions o;
+  o.lti = false;
+  const CaseRun ggt = run_case(thesis_case("6.3.1-pd-gg"), Conventions::thesis, RateReading::w_bo_degps, o);
+  expect_verdicts(ggt, Verdict::converges, Verdict::converges);
+  EXPECT_TRUE(ggt.agrees_with_thesis) << ggt.note;
+  const CaseRun ngg = physical("6.4.1-pd-non-gg");
+  expect_verdicts(ngg, Verdict::diverges, Verdict::diverges);
+  EXPECT_GT(ngg.design->floquet.spectral_radius, 100.0);
+  // the averaged (time-invariant) loop is stable all the same: the averaging fails here
+  for (int i = 0; i < 6; ++i) EXPECT_LT(ngg.design->lti_eigenvalues[i].real(), 0.0);
+}
+
+// Sec. 6.3.2 (eq. 6.6-6.7, figures 6.5-6.8): stable multipliers, both loops converge, and the
+// moment stays far below HokieSat's 0.9 A m^2.
+TEST(ThesisCases, LqrGravityGradient) {
+  const CaseRun r = physical("6.3.2-lqr-gg");
+  expect_verdicts(r, Verdict::converges, Verdict::converges);
+  EXPECT_LT(r.design->floquet.spectral_radius, 0.7);
+  EXPECT_LT(r.nonlinear->result.summary.peak_moment_norm_Am2, 0.9);
+  EXPECT_TRUE(r.agrees_with_thesis) << r.note;
+}
+
+// Sec. 6.4.2 (eq. 6.8-6.11): case 1 converges as in the thesis. Case 2 converges too, where the
+// thesis's nonlinear run oscillates without damping (docs/thesis.md discusses why).
+TEST(ThesisCases, LqrNonGravityGradientCases) {
+  const CaseRun c1 = physical("6.4.2-lqr-case1"), c2 = physical("6.4.2-lqr-case2");
+  expect_verdicts(c1, Verdict::converges, Verdict::converges);
+  EXPECT_TRUE(c1.agrees_with_thesis) << c1.note;
+  expect_verdicts(c2, Verdict::converges, Verdict::converges);
+  EXPECT_FALSE(c2.agrees_with_thesis);
+}
+
+// Sec. 6.5 (eq. 6.12-6.17): the optimised Q2 of each body has a smaller Floquet radius than its
+// start Q1, and both loops converge.
+TEST(ThesisCases, OptimisedQBeatsItsStart) {
+  const CaseRun gg1 = physical("6.3.2-lqr-gg"), gg2 = physical("6.5.1-opt-gg");
+  const CaseRun n1 = physical("6.4.2-lqr-case2"), n2 = physical("6.5.2-opt-non-gg");
+  expect_verdicts(gg2, Verdict::converges, Verdict::converges);
+  expect_verdicts(n2, Verdict::converges, Verdict::converges);
+  EXPECT_LT(gg2.design->floquet.spectral_radius, gg1.design->floquet.spectral_radius);
+  EXPECT_LT(n2.design->floquet.spectral_radius, n1.design->floquet.spectral_radius);
+  // faster in the nonlinear loop too for the gravity-gradient body (figure 6.18 against 6.7)
+  EXPECT_LT(*gg2.nonlinear->result.summary.settling_time_s, *gg1.nonlinear->result.summary.settling_time_s);
+  // and with more moment (figure 6.19 against 6.8)
+  EXPECT_GT(gg2.nonlinear->result.summary.peak_moment_norm_Am2, gg1.nonlinear->result.summary.peak_moment_norm_Am2);
+}
+
+// Sec. 6.5.2, inertia diag(1, 0.6, 1.4) (eq. 6.18-6.23): Q = identity is unstable (multipliers
+// outside the circle), Q3 of the eigenvector method converges; the Nelder-Mead Q2 diverges here
+// on the IGRF table although its one-orbit Floquet radius is below 1 (the field is not periodic),
+// and converges under the thesis's conventions.
+TEST(ThesisCases, Inertia618) {
+  const CaseRun q1 = physical("6.5.2-I618-Q1"), q2 = physical("6.5.2-I618-Q2"), q3 = physical("6.5.2-I618-Q3");
+  expect_verdicts(q1, Verdict::diverges, Verdict::diverges);
+  EXPECT_GT(q1.design->floquet.spectral_radius, 1.0);
+  EXPECT_TRUE(q1.agrees_with_thesis) << q1.note;
+  expect_verdicts(q3, Verdict::converges, Verdict::converges);
+  EXPECT_TRUE(q3.agrees_with_thesis) << q3.note;
+  ASSERT_TRUE(q2.ltv && q2.nonlinear);
+  EXPECT_EQ(to_string(q2.nonlinear->verdict), "diverges");
+  EXPECT_EQ(to_string(q2.ltv->verdict), "diverges");
+}
+
+// Sec. 6.6 (eq. 6.24-6.28, figures 6.26-6.27): the inverted body is recovered.
+TEST(ThesisCases, InvertedSpacecraftRecovers) {
+  const CaseRun r = physical("6.6-inverted");
+  expect_verdicts(r, Verdict::converges, Verdict::converges);
+  EXPECT_GT(r.nonlinear->result.history.front().pointing_error_rad, 178.0 * M_PI / 180.0);
+  EXPECT_TRUE(r.agrees_with_thesis) << r.note;
+}
+
+}  // namespace
+}  // namespace magadcs::reproduce
