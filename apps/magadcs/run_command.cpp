@@ -48,6 +48,7 @@ std::function<int()> add_run_command(CLI::App& app) {
     io::LoadedScenario ls = a->scenario.empty()
                                 ? io::parse_scenario(reproduce::hokiesat_scenario_yaml(), "(built-in hokiesat)")
                                 : io::load_scenario(a->scenario);
+    reproduce::check_output_folder(a->out);  // before the work, not after
     std::cerr << "run: " << ls.scenario.name << ": design, Floquet check, LTI, LTV and nonlinear runs...\n";
     const reproduce::CaseRun r = reproduce::run_scenario(ls);
     std::cerr << "run: " << verdict_line(r) << "\nrun: writing the report...\n";
@@ -73,6 +74,7 @@ std::function<int()> add_reproduce_command(CLI::App& app) {
   sub->add_option("-j,--jobs", a->jobs, "Parallel runs (default: the number of cores)")->check(CLI::Range(0, 256));
   sub->add_option("--orbits", a->orbits, "Override every case's duration [orbits]")->check(CLI::Range(0.1, 1000.0));
   return [a]() -> int {
+    reproduce::check_output_folder(a->out);
     std::vector<const reproduce::ThesisCase*> cases;
     if (a->cases.empty()) {
       for (const auto& c : reproduce::thesis_cases()) cases.push_back(&c);

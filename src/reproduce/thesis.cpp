@@ -354,7 +354,7 @@ CaseRun run_case(const ThesisCase& c, control::Conventions conv, RateReading rea
 CaseRun run_scenario(const io::LoadedScenario& ls, const RunOptions& opt) {
   CaseRun run;
   run.id = ls.scenario.name;
-  run.title = ls.scenario.name + " (" + ls.source + ")";
+  run.title = ls.scenario.name + ", from " + ls.source;
   run.conventions = ls.design.conventions;
   run.reading = ls.scenario.w0_frame == sim::RateFrame::body_orbit ? RateReading::w_bo_degps : RateReading::w_bi_radps;
   run.scenario = ls.scenario;
@@ -400,14 +400,28 @@ std::string report_script() {
 
 }  // namespace
 
+void check_output_folder(const std::string& dir) {
+  namespace fs = std::filesystem;
+  if (dir.empty()) throw Error("output folder: empty name");
+  const fs::path out = fs::absolute(fs::path(dir)).lexically_normal();
+  fs::path parent = out.parent_path();
+  // the nearest existing ancestor must be a writable folder (missing folders are created)
+  fs::path p = parent;
+  while (!p.empty() && !fs::exists(p)) p = p.parent_path();
+  if (!fs::is_directory(p)) throw Error(dir + ": " + p.string() + " is not a folder");
+  if (::access(p.c_str(), W_OK) != 0) throw Error(dir + ": the folder " + p.string() + " is not writable");
+  if (fs::exists(out) && !fs::is_directory(out)) throw Error(dir + ": exists and is not a folder");
+  std::error_code ec;
+  fs::create_directories(parent, ec);
+  if (ec) throw Error(dir + ": cannot create " + parent.string() + ": " + ec.message());
+}
+
 void write_report(const std::string& dir, const std::vector<CaseRun>& runs, const std::string& title,
                   const std::string& command) {
   namespace fs = std::filesystem;
+  check_output_folder(dir);
   const fs::path out = fs::absolute(fs::path(dir)).lexically_normal();
   const fs::path parent = out.parent_path();
-  if (!fs::is_directory(parent)) throw Error(dir + ": the folder " + parent.string() + " does not exist");
-  if (::access(parent.c_str(), W_OK) != 0) throw Error(dir + ": the folder " + parent.string() + " is not writable");
-  if (fs::exists(out) && !fs::is_directory(out)) throw Error(dir + ": exists and is not a folder");
   std::mt19937_64 rng(static_cast<unsigned long>(std::chrono::steady_clock::now().time_since_epoch().count()));
   const fs::path tmp = parent / (out.filename().string() + ".tmp-" + std::to_string(rng() % 1000000000));
   fs::create_directory(tmp);
@@ -424,9 +438,13 @@ void write_report(const std::string& dir, const std::vector<CaseRun>& runs, cons
       c["conventions"] = r.conventions == control::Conventions::thesis ? "thesis" : "physical";
       c["rate_reading"] = to_string(r.reading);
       c["controller"] = r.spec.kind == control::LawKind::none ? "none" : r.spec.kind == control::LawKind::pd ? "pd" : "lqr";
-      c["Q_diag"] = r.spec.kind == control::LawKind::lqr && !r.spec.K
-                        ? json(std::vector<double>(r.spec.Q.diagonal().data(), r.spec.Q.diagonal().data() + 6))
-                        : json(nullptr);
+      if (r.spec.kind == control::LawKind::lqr && !r.spec.K) {
+        json q = json::array();
+        for (int i = 0; i < 6; ++i) q.push_back(r.spec.Q(i, i));  // (diagonal() is strided: no .data())
+        c["Q_diag"] = q;
+      } else {
+        c["Q_diag"] = nullptr;
+      }
       c["K_equation"] = r.K_equation;
       if (r.design) {
         const control::Design& d = *r.design;

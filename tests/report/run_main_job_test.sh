@@ -2,7 +2,7 @@
 # The main job's report, end to end: `magadcs run` (the built-in HokieSat scenario) writes a
 # report that headless Chromium renders with every image loaded and every table filled
 # (tools/report/check_report.py). Then the bad-input cases of `run` and `reproduce`: a missing
-# scenario, a malformed one, an output folder whose parent is missing or not writable: each
+# scenario, a malformed one, an output path under a file or in a folder that is not writable: each
 # exits non-zero with a message naming it, and leaves no report and no temporary folder behind.
 #   run_main_job_test.sh MAGADCS SOURCE_DIR [ok|bad]
 set -u
@@ -36,13 +36,15 @@ printf 'name: x\nepoch: [1\n' >"$tmp/bad.yaml"
 expect_fail malformed "bad.yaml:" "$magadcs" run "$tmp/bad.yaml" -o "$tmp/w/r2"
 printf 'name: x\nepoch: 1999-07-27T02:51:34.6\norbit: {elements: {a_km: 6764.44, e: 0.001, i_deg: 51.6}}\nspacecraft: {inertia_kgm2: [1, 1.4, 0.6]}\nattitude: {q_bo: [0, 0, 0, 1]}\ncontroller: {type: lqr, Q: [1, 1, 1]}\nduration_s: 100\n' >"$tmp/badq.yaml"
 expect_fail bad_Q "controller.Q" "$magadcs" run "$tmp/badq.yaml" -o "$tmp/w/r3"
-expect_fail no_parent "does not exist" "$magadcs" run -o "$tmp/nowhere/deeper/r4"
+: >"$tmp/afile"
+expect_fail parent_is_file "is not a folder" "$magadcs" run -o "$tmp/afile/deeper/r4"
 mkdir -p "$tmp/ro"; chmod a-w "$tmp/ro"
 if [ "$(id -u)" != 0 ]; then
   expect_fail unwritable "not writable" "$magadcs" run -o "$tmp/ro/r5"
 fi
 expect_fail unknown_case "unknown thesis case" "$magadcs" reproduce --case 9.9 -o "$tmp/w/r6"
-expect_fail reproduce_no_parent "does not exist" "$magadcs" reproduce --case 6.2-none-6deg --orbits 0.2 -o "$tmp/nowhere/r7"
+expect_fail reproduce_parent_is_file "is not a folder" "$magadcs" reproduce --case 6.2-none-6deg --orbits 0.2 -o "$tmp/afile/r7"
+: >"$tmp/w/r8"; expect_fail output_is_file "is not a folder" "$magadcs" run -o "$tmp/w/r8"; rm "$tmp/w/r8"
 left=$(find "$tmp/w" "$tmp/ro" -mindepth 1)
 [ -z "$left" ] || fail "left behind: $left"
 exit 0

@@ -97,7 +97,11 @@ CaseRun run_scenario(const io::LoadedScenario& ls, const RunOptions& opt = {});
 // runs (docs/report.md describes the layout), then DIR/report.html through the report script
 // (tools/report/make_report.py, matplotlib). All into a fresh temporary folder beside DIR that
 // is renamed to DIR at the end, so that a failure leaves no half-written report. Throws Error
-// if DIR's parent folder is missing or not writable.
+// as check_output_folder.
+// Throws Error unless DIR can be written: its nearest existing ancestor must be a writable
+// folder and DIR itself, if it exists, a folder. Creates DIR's missing parent folders.
+void check_output_folder(const std::string& dir);
+
 void write_report(const std::string& dir, const std::vector<CaseRun>& runs, const std::string& title,
                   const std::string& command);
 
