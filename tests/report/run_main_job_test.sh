@@ -41,6 +41,13 @@ expect_fail parent_is_file "is not a folder" "$magadcs" run -o "$tmp/afile/deepe
 mkdir -p "$tmp/ro"; chmod a-w "$tmp/ro"
 if [ "$(id -u)" != 0 ]; then
   expect_fail unwritable "not writable" "$magadcs" run -o "$tmp/ro/r5"
+elif command -v setpriv >/dev/null 2>&1; then
+  # root writes anywhere: run this case as nobody (the folders on the way must be searchable)
+  chmod 755 "$tmp"
+  expect_fail unwritable "not writable" setpriv --reuid=nobody --regid=nogroup --clear-groups \
+    "$magadcs" run -o "$tmp/ro/r5"
+else
+  echo "note: the unwritable-folder case needs a non-root user or setpriv; not run"
 fi
 expect_fail unknown_case "unknown thesis case" "$magadcs" reproduce --case 9.9 -o "$tmp/w/r6"
 expect_fail reproduce_parent_is_file "is not a folder" "$magadcs" reproduce --case 6.2-none-6deg --orbits 0.2 -o "$tmp/afile/r7"
