@@ -23,9 +23,11 @@
 // Speed: G(t) is sampled once at the RK4 nodes (SampledInput) with the step the automatic rule
 // of floquet.hpp gives for the starting K, divided by `step_margin`; when a trial K needs a finer
 // step (the a-priori error estimate above 100 x rk4_tolerance) G is sampled again at that
-// step. The search evaluates the monodromy to rk4_tolerance = 1e-8 (ample for ranking costs,
-// and (100)^(1/4) = 3.2 times fewer steps than 1e-10); the reported FloquetResults are
-// recomputed from G(t) with the automatic step at final_rk4_tolerance = 1e-10.
+// step. The search evaluates the monodromy to rk4_tolerance = 1e-6: ample for ranking costs
+// (on the thesis's gravity-gradient case the Nelder-Mead path is the same at 1e-6 and 1e-8:
+// 364 evaluations to the same cost, 4.66965e-5, measured 2026-12-14) and 2.6 times less work
+// than 1e-8; the reported FloquetResults are recomputed from G(t) with the automatic step at
+// final_rk4_tolerance = 1e-10.
 #pragma once
 
 #include <Eigen/Core>
@@ -66,7 +68,7 @@ struct QOptimizeOptions {
   double ftol_abs = 1e-10;         // on J
   double initial_step = 0.5;       // initial simplex / trust-region size in log(q) (factor e^0.5)
   double infeasible_cost = 1e6;    // J where the Riccati equation has no stabilising solution
-  double rk4_tolerance = 1e-8;     // of the search's monodromy evaluations (floquet.hpp)
+  double rk4_tolerance = 1e-6;     // of the search's monodromy evaluations (floquet.hpp)
   double final_rk4_tolerance = 1e-10;  // of the reported FloquetResults
   double step_margin = 1.5;        // sample step = automatic step for K(q0) / step_margin
   QProgressFn progress;            // called after every evaluation (e.g. a stderr progress line)
@@ -76,7 +78,7 @@ struct EigenvectorOptions {
   double factor = 2.0;        // Q entry multiplied / divided by this
   double min_factor = 1.01;   // stop when the factor has shrunk below this
   int max_iterations = 200;   // accepted changes plus factor reductions
-  double rk4_tolerance = 1e-8;
+  double rk4_tolerance = 1e-6;
   double final_rk4_tolerance = 1e-10;
   double step_margin = 1.5;
   QProgressFn progress;
