@@ -30,6 +30,7 @@ add_library(magadcs
   control/design.cpp
   control/floquet.cpp
   control/optimize.cpp
+  control/robustness.cpp
   hardware/coil.cpp
   hardware/analysis.cpp
   sim/simulator.cpp

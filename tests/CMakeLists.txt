@@ -23,6 +23,7 @@ add_executable(magadcs_tests
   control/test_floquet.cpp
   control/test_optimize.cpp
   control/test_thesis_cases.cpp
+  control/test_robustness.cpp
   hardware/test_coil.cpp
   hardware/test_analysis.cpp)
 target_include_directories(magadcs_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

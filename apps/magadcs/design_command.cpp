@@ -1,6 +1,8 @@
-// magadcs design / floquet / optimize: the control design of a scenario (thesis ch. 5).
+// magadcs design / floquet / optimize / robustness: the control design of a scenario (thesis ch. 5,
+// sec. 7.3).
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -13,7 +15,9 @@
 
 #include "commands.hpp"
 #include "magadcs/control/design.hpp"
+#include "magadcs/control/lqr.hpp"
 #include "magadcs/control/optimize.hpp"
+#include "magadcs/control/robustness.hpp"
 #include "magadcs/error.hpp"
 #include "magadcs/io/results.hpp"
 #include "magadcs/io/scenario.hpp"
@@ -123,6 +127,12 @@ void print_design(std::ostream& os, const io::LoadedScenario& ls, const control:
      << d.floquet.liouville_rel_error << "\n";
 }
 
+std::string fmt(double x) {
+  std::ostringstream o;
+  o << std::setprecision(10) << x;
+  return o.str();
+}
+
 // Writes text to path through a temporary file and a rename (no half-written file).
 void write_atomically(const std::string& path, const std::string& text) {
   const std::filesystem::path p(path);
@@ -204,6 +214,8 @@ std::function<int()> add_optimize_command(CLI::App& app) {
     std::string out;
     std::string method = "nelder-mead";
     int max_evaluations = 2000;
+    double peak_moment_limit = std::nan("");  // A m^2; NaN: unconstrained
+    int constraint_orbits = 5;
   };
   auto a = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand("optimize", "Optimise the LQR weight Q for the periodic loop (sec. 5.2.4)");
@@ -215,7 +227,26 @@ std::function<int()> add_optimize_command(CLI::App& app) {
   sub->add_option("--max-evaluations", a->max_evaluations, "Cost evaluations at most")
       ->check(CLI::Range(10, 1000000))
       ->capture_default_str();
-  return [a]() -> int {
+  CLI::Option* limit_opt = sub->add_option(
+      "--peak-moment-limit-Am2", a->peak_moment_limit,
+      "Constrained optimisation (sec. 7.3): keep the peak |M| of the nonlinear simulation at or below this "
+      "[A m^2] (NLopt COBYLA)");
+  sub->add_option("--constraint-orbits", a->constraint_orbits,
+                  "Orbits of the nonlinear simulation that measures the peak moment")
+      ->capture_default_str();
+  CLI::Option* method_opt = sub->get_option("--method");
+  return [a, limit_opt, method_opt]() -> int {
+    const bool constrained = limit_opt->count() > 0;
+    if (constrained) {
+      if (!std::isfinite(a->peak_moment_limit) || a->peak_moment_limit <= 0.0)
+        throw Error("--peak-moment-limit-Am2 " + fmt(a->peak_moment_limit) + ": must be positive and finite");
+      if (a->constraint_orbits < 1)
+        throw Error("--constraint-orbits " + std::to_string(a->constraint_orbits) + ": must be >= 1");
+      if (method_opt->count() > 0 && a->method != "nelder-mead")
+        throw Error("--method " + a->method + ": --peak-moment-limit-Am2 uses its own method (COBYLA)");
+    } else if (a->constraint_orbits < 1) {
+      throw Error("--constraint-orbits " + std::to_string(a->constraint_orbits) + ": must be >= 1");
+    }
     io::LoadedScenario ls = io::load_scenario(a->scenario);
     const control::DesignSpec& s = ls.design;
     if (s.kind != control::LawKind::lqr || s.K)
@@ -238,7 +269,29 @@ std::function<int()> add_optimize_command(CLI::App& app) {
                   << ", spectral radius " << g.spectral_radius << "      " << std::flush;
     };
     control::QOptimizeResult r;
-    if (a->method == "nelder-mead") {
+    if (constrained) {
+      // c(K): the peak applied |M| of the scenario's nonlinear simulation (its initial state,
+      // field, integrator and limits) over the first --constraint-orbits orbits, with the LQR of
+      // K. K is on the model's state; the nonlinear LQR feeds back the quaternion state.
+      sim::Scenario csc = ls.scenario;
+      csc.duration_s = a->constraint_orbits * d.model.period_s();
+      csc.settling.stop = false;
+      const double to_q = s.form == control::StateForm::quaternion ? 1.0 : 2.0;  // as control::design
+      const control::MomentLaw law = s.law;
+      const double period = s.sample_period_s;
+      const control::GainConstraintFn peak = [csc, to_q, law, period](const control::Mat36& K) {
+        const control::LqrController c(to_q * K, law, period);
+        return sim::simulate(csc, c).summary.peak_moment_norm_Am2;
+      };
+      control::QOptimizeOptions o;
+      o.max_evaluations = a->max_evaluations;
+      o.progress = [](const control::QProgress& g) {
+        std::cerr << "\roptimize: evaluation " << g.evaluations << ", best cost " << g.best_cost
+                  << ", spectral radius " << g.spectral_radius << ", peak |M| " << g.constraint << " A m^2      "
+                  << std::flush;
+      };
+      r = control::optimize_q_constrained(p, peak, a->peak_moment_limit, o);
+    } else if (a->method == "nelder-mead") {
       control::QOptimizeOptions o;
       o.max_evaluations = a->max_evaluations;
       o.progress = progress;
@@ -254,6 +307,16 @@ std::function<int()> add_optimize_command(CLI::App& app) {
     std::cout << "result Q diag " << r.q_diag.transpose() << "\n       cost " << r.cost << ", spectral radius "
               << r.floquet.spectral_radius << " (" << (r.floquet.stable ? "stable" : "unstable") << "), "
               << r.evaluations << " evaluations, " << r.stop_reason << "\n";
+    if (constrained) {
+      std::cout << "peak |M| over " << a->constraint_orbits << " orbit" << (a->constraint_orbits > 1 ? "s" : "")
+                << " (nonlinear): start " << r.constraint0 << " A m^2, result " << r.constraint
+                << " A m^2, limit " << a->peak_moment_limit << " A m^2"
+                << (r.constraint <= a->peak_moment_limit * (1.0 + 1e-9) ? " (met)" : " (NOT met)") << "\n";
+      if (ls.scenario.spacecraft.limits.max_Am2.allFinite())
+        std::cout << "note: the scenario limits the moment per axis to "
+                  << ls.scenario.spacecraft.limits.max_Am2.transpose()
+                  << " A m^2; the peak is of the applied (limited) moment\n";
+    }
     print_matrix(std::cout, "K:", r.K);
     // the input scenario with the optimised Q
     YAML::Node root = YAML::LoadFile(a->scenario);
@@ -266,12 +329,118 @@ std::function<int()> add_optimize_command(CLI::App& app) {
     em.SetDoublePrecision(10);
     em << root;
     std::ostringstream text;
-    text << "# " << a->scenario << " with Q optimised by magadcs optimize --method " << a->method
+    const std::string how = constrained ? "--peak-moment-limit-Am2 " + fmt(a->peak_moment_limit) +
+                                              " --constraint-orbits " + std::to_string(a->constraint_orbits) +
+                                              " (COBYLA, sec. 7.3)"
+                                        : "--method " + a->method;
+    text << "# " << a->scenario << " with Q optimised by magadcs optimize " << how
          << " (thesis sec. 5.2.4):\n# cost " << r.cost0 << " -> " << r.cost << ", spectral radius "
          << r.floquet0.spectral_radius << " -> " << r.floquet.spectral_radius << "\n"
          << em.c_str() << "\n";
     write_atomically(a->out, text.str());
     std::cerr << "wrote " << a->out << "\n";
+    return 0;
+  };
+}
+
+std::function<int()> add_robustness_command(CLI::App& app) {
+  struct Args {
+    std::string scenario;
+    double resolution_deg = 2.0;
+    double min_angle_deg = 5.0;
+    double max_angle_deg = 180.0;
+    double threshold_deg = 0.0;
+    int threads = 2;
+    bool scenario_rate = false;
+    bool json = false;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand(
+      "robustness", "Nonlinear capture angle of the scenario's controller: the largest initial attitude error, per axis, "
+                    "from which the nonlinear loop still converges (sec. 7.3)");
+  sub->add_option("scenario", a->scenario, "Scenario file (YAML)")->required();
+  sub->add_option("--resolution-deg", a->resolution_deg, "Bisection stops when the bracket is this narrow")
+      ->capture_default_str();
+  sub->add_option("--min-angle-deg", a->min_angle_deg, "Smallest initial error tried (0 deg capture below it)")
+      ->capture_default_str();
+  sub->add_option("--max-angle-deg", a->max_angle_deg, "Largest initial error tried, at most 180")->capture_default_str();
+  sub->add_option("--threshold-deg", a->threshold_deg,
+                  "Converged: pointing error below this over the last quarter of the run (0: the scenario's "
+                  "settling angle, else 1 deg)")
+      ->capture_default_str();
+  sub->add_option("--threads", a->threads, "Simulations in parallel")->capture_default_str();
+  sub->add_flag("--scenario-rate", a->scenario_rate,
+                "Also start from the scenario's initial rate (w_frame body_orbit), besides rest; the smaller angle counts");
+  sub->add_flag("--json", a->json, "Print JSON instead of text");
+  return [a]() -> int {
+    const auto positive = [](double x, const char* name) {
+      if (!std::isfinite(x) || x <= 0.0) throw Error(std::string(name) + " " + fmt(x) + ": must be positive and finite");
+    };
+    positive(a->resolution_deg, "--resolution-deg");
+    for (auto [x, name] : {std::pair{a->min_angle_deg, "--min-angle-deg"}, std::pair{a->max_angle_deg, "--max-angle-deg"}})
+      if (!std::isfinite(x) || x <= 0.0 || x > 180.0) throw Error(std::string(name) + " " + fmt(x) + ": must be in (0, 180]");
+    if (a->min_angle_deg > a->max_angle_deg)
+      throw Error("--min-angle-deg " + fmt(a->min_angle_deg) + ": above --max-angle-deg " + fmt(a->max_angle_deg));
+    if (!std::isfinite(a->threshold_deg) || a->threshold_deg < 0.0)
+      throw Error("--threshold-deg " + fmt(a->threshold_deg) + ": must be >= 0");
+    if (a->threads < 1 || a->threads > 256) throw Error("--threads " + std::to_string(a->threads) + ": must be in 1..256");
+    const io::LoadedScenario ls = io::load_scenario(a->scenario);
+    constexpr double kDeg = 3.14159265358979323846 / 180.0;
+    control::RobustnessOptions o;
+    o.resolution_rad = a->resolution_deg * kDeg;
+    o.min_angle_rad = a->min_angle_deg * kDeg;
+    o.max_angle_rad = std::min(a->max_angle_deg * kDeg, 3.14159265358979323846);
+    o.threshold_rad = a->threshold_deg * kDeg;
+    o.threads = a->threads;
+    if (a->scenario_rate) {
+      if (ls.scenario.w0_frame != sim::RateFrame::body_orbit)
+        throw Error(a->scenario + ": attitude.w_frame: --scenario-rate needs the initial rate as w_bo (body_orbit)");
+      o.initial_rates_radps.push_back(ls.scenario.w0_radps);
+    }
+    const control::RobustnessResult r = control::capture_angle(ls.scenario, *ls.controller, o);
+    const auto deg_or_null = [&](double x) { return std::isfinite(x) ? json(x / kDeg) : json(nullptr); };
+    if (a->json) {
+      json j;
+      j["scenario"] = ls.scenario.name;
+      j["controller"] = ls.controller->name();
+      j["duration_s"] = ls.scenario.duration_s;
+      j["threshold_deg"] = r.threshold_rad / kDeg;
+      j["resolution_deg"] = a->resolution_deg;
+      j["min_angle_deg"] = a->min_angle_deg;
+      j["max_angle_deg"] = a->max_angle_deg;
+      j["initial_rates_radps"] = json::array();
+      for (const auto& w : o.initial_rates_radps) j["initial_rates_radps"].push_back({w.x(), w.y(), w.z()});
+      j["axes"] = json::array();
+      for (const auto& x : r.axes)
+        j["axes"].push_back({{"axis", {x.axis.x(), x.axis.y(), x.axis.z()}},
+                             {"capture_angle_deg", x.capture_angle_rad / kDeg},
+                             {"first_failure_deg", deg_or_null(x.first_failure_rad)},
+                             {"simulations", x.simulations}});
+      j["capture_angle_deg"] = r.capture_angle_rad / kDeg;
+      j["weakest_axis"] = r.weakest_axis;
+      j["simulations"] = r.simulations;
+      j["wall_time_s"] = r.wall_time_s;
+      std::cout << j.dump(2) << "\n";
+      return 0;
+    }
+    std::cout << "scenario " << ls.scenario.name << ", controller " << ls.controller->name() << ": converged = pointing error < "
+              << r.threshold_rad / kDeg << " deg over the last quarter of " << ls.scenario.duration_s << " s; angles "
+              << a->min_angle_deg << ".." << a->max_angle_deg << " deg, resolution " << a->resolution_deg << " deg\n";
+    std::cout << "  axis (body)                  capture_deg  first_failure_deg  runs\n";
+    for (const auto& x : r.axes) {
+      std::ostringstream ax;
+      ax << std::fixed << std::setprecision(3) << "(" << x.axis.x() << ", " << x.axis.y() << ", " << x.axis.z() << ")";
+      std::ostringstream ff;
+      if (std::isfinite(x.first_failure_rad)) ff << std::fixed << std::setprecision(2) << x.first_failure_rad / kDeg;
+      else ff << "-";
+      std::cout << "  " << std::left << std::setw(28) << ax.str() << std::right << std::setw(11) << std::fixed
+                << std::setprecision(2) << x.capture_angle_rad / kDeg << std::setw(19) << ff.str() << std::setw(6)
+                << x.simulations << "\n";
+    }
+    std::cout.unsetf(std::ios::floatfield);
+    std::cout << std::setprecision(6);
+    std::cout << "nonlinear capture angle " << r.capture_angle_rad / kDeg << " deg (axis " << r.weakest_axis + 1 << "), "
+              << r.simulations << " simulations, " << r.wall_time_s << " s\n";
     return 0;
   };
 }

@@ -121,6 +121,63 @@ pitch_field)
   python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["samples"] == 360 and d["B_o2_std_nT"] < 0.02 * d["B_mean_nT"], d' "$tmp/out" || fail "bad JSON"
   run analyze pitch-field --samples 1
   [ "$(rc)" = 2 ] || fail "exit $(rc), want 2"; has err '^error: --samples 1' ;;
+robustness_bad)
+  run robustness "$tmp/missing.yaml"
+  [ "$(rc)" = 2 ] || fail "exit $(rc), want 2"; has err 'cannot open the scenario file'
+  run robustness
+  [ "$(rc)" != 0 ] || fail "a missing scenario argument must fail"; has err 'scenario'
+  src=$(cd "$(dirname "$0")/../.." && pwd)
+  run robustness "$src/examples/thesis/6_3_gg_lqr.yaml" --resolution-deg 0
+  [ "$(rc)" = 2 ] || fail "exit $(rc), want 2"; has err '^error: --resolution-deg 0: must be positive'
+  run robustness "$src/examples/thesis/6_3_gg_lqr.yaml" --max-angle-deg 200
+  [ "$(rc)" = 2 ] || fail "exit $(rc), want 2"; has err '^error: --max-angle-deg 200: must be in (0, 180]'
+  run robustness "$src/examples/thesis/6_3_gg_lqr.yaml" --min-angle-deg 0
+  [ "$(rc)" = 2 ] || fail "exit $(rc), want 2"; has err '^error: --min-angle-deg 0: must be in (0, 180]'
+  run robustness "$src/examples/thesis/6_3_gg_lqr.yaml" --min-angle-deg 50 --max-angle-deg 40
+  [ "$(rc)" = 2 ] || fail "exit $(rc), want 2"; has err '^error: --min-angle-deg 50: above --max-angle-deg 40'
+  run robustness "$src/examples/thesis/6_3_gg_lqr.yaml" --threads 0
+  [ "$(rc)" = 2 ] || fail "exit $(rc), want 2"; has err '^error: --threads 0' ;;
+robustness_run)
+  # A torque-free sphere on a circular orbit at rest in the orbital frame keeps its attitude
+  # (w_bi = w_oi stays constant in body and inertial axes), so its pointing error is the initial
+  # angle for ever: the capture angle is the 10 deg threshold to within the 1 deg resolution.
+  cat > "$tmp/sphere.yaml" <<'YAML'
+name: torque-free-sphere
+epoch: 1999-07-27T02:51:34.6
+orbit:
+  elements: {a_km: 6764.44, e: 0, i_deg: 51.6, raan_deg: 356.9, argp_deg: 143.5, nu_deg: 216.6}
+field: {model: thesis-b1, degree: 1}
+spacecraft: {inertia_kgm2: [1, 1, 1]}
+gravity_gradient: false
+controller: {type: none}
+integrator: {method: dopri5, rtol: 1.0e-8, atol: 1.0e-10}
+duration_s: 600
+output_step_s: 20
+YAML
+  run robustness "$tmp/sphere.yaml" --threshold-deg 10 --resolution-deg 1 --min-angle-deg 2 --json
+  [ "$(rc)" = 0 ] || fail "exit $(rc)"
+  python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert len(d["axes"]) == 7 and d["threshold_deg"] == 10, d
+for a in d["axes"]:
+    assert 9 <= a["capture_angle_deg"] < 10 <= a["first_failure_deg"] <= a["capture_angle_deg"] + 1, a
+assert 9 <= d["capture_angle_deg"] < 10 and d["simulations"] == 7 * (2 + 8), d
+' "$tmp/out" || fail "bad JSON"
+  run robustness "$tmp/sphere.yaml" --threshold-deg 10 --resolution-deg 1 --min-angle-deg 2 --max-angle-deg 8 --threads 1
+  [ "$(rc)" = 0 ] || fail "exit $(rc)"
+  has out '^nonlinear capture angle 8 deg (axis 1), 14 simulations' ;;
+optimize_constrained_bad)
+  src=$(cd "$(dirname "$0")/../.." && pwd)
+  run optimize "$src/examples/thesis/6_3_gg_lqr.yaml" -o "$tmp/opt.yaml" --peak-moment-limit-Am2 -1
+  [ "$(rc)" = 2 ] || fail "exit $(rc), want 2"; has err '^error: --peak-moment-limit-Am2 -1: must be positive'
+  run optimize "$src/examples/thesis/6_3_gg_lqr.yaml" -o "$tmp/opt.yaml" --peak-moment-limit-Am2 0.1 --constraint-orbits 0
+  [ "$(rc)" = 2 ] || fail "exit $(rc), want 2"; has err '^error: --constraint-orbits 0: must be >= 1'
+  run optimize "$src/examples/thesis/6_3_gg_lqr.yaml" -o "$tmp/opt.yaml" --peak-moment-limit-Am2 0.1 --method eigenvector
+  [ "$(rc)" = 2 ] || fail "exit $(rc), want 2"; has err '^error: --method eigenvector: --peak-moment-limit-Am2'
+  run optimize "$tmp/missing.yaml" -o "$tmp/opt.yaml" --peak-moment-limit-Am2 0.1
+  [ "$(rc)" = 2 ] || fail "exit $(rc), want 2"; has err 'cannot open the scenario file'
+  [ ! -e "$tmp/opt.yaml" ] || fail "a failed optimize must write nothing" ;;
 *) echo "unknown case $case_name"; exit 2 ;;
 esac
 echo "ok [$case_name]"
