@@ -121,8 +121,23 @@ std::function<int()> add_reproduce_command(CLI::App& app) {
       if (!results[k]) throw Error(jobs[k].c->id + ": " + errors[k]);
       runs.push_back(std::move(*results[k]));
     }
+    // figure 6.9: the moment of the gravity-gradient LQR (sec. 6.3.2) over 7 days
+    std::vector<reproduce::ReportExtra> extras;
+    if (a->cases.empty() && a->orbits == 0.0) {
+      std::cerr << "reproduce: the long-period moment of figure 6.9 (6.3.2 LQR, 7 days)...\n";
+      const reproduce::ThesisCase& c = reproduce::thesis_case("6.3.2-lqr-gg");
+      sim::Scenario sc = reproduce::case_scenario(c, control::Conventions::physical, reproduce::RateReading::w_bo_degps);
+      sc.duration_s = 7 * 86400.0;
+      sc.output_step_s = 120.0;
+      control::DesignSpec spec = reproduce::case_spec(c, control::Conventions::physical);
+      spec.floquet_check = false;
+      const control::Design d = control::design(sc, spec);
+      extras.push_back({"long_moment", "Figure 6.9: moment of the gravity-gradient LQR (sec. 6.3.2) over 7 days",
+                        sim::simulate(sc, *control::make_controller(spec, d.K_quaternion))});
+    }
     std::cerr << "reproduce: writing the report...\n";
-    reproduce::write_report(a->out, runs, "magadcs reproduce: thesis chapter 6", "magadcs reproduce -o " + a->out);
+    reproduce::write_report(a->out, runs, "magadcs reproduce: thesis chapter 6", "magadcs reproduce -o " + a->out,
+                            extras);
     int agree = 0, compared = 0;
     for (const auto& r : runs) {
       if (r.thesis_verdict.empty()) continue;

@@ -417,7 +417,7 @@ void check_output_folder(const std::string& dir) {
 }
 
 void write_report(const std::string& dir, const std::vector<CaseRun>& runs, const std::string& title,
-                  const std::string& command) {
+                  const std::string& command, const std::vector<ReportExtra>& extras) {
   namespace fs = std::filesystem;
   check_output_folder(dir);
   const fs::path out = fs::absolute(fs::path(dir)).lexically_normal();
@@ -446,6 +446,7 @@ void write_report(const std::string& dir, const std::vector<CaseRun>& runs, cons
         c["Q_diag"] = nullptr;
       }
       c["K_equation"] = r.K_equation;
+      c["orbit_period_s"] = orbit::period_s(orbit::to_elements(r.scenario.orbit0, r.scenario.mu).a_m, r.scenario.mu);
       if (r.design) {
         const control::Design& d = *r.design;
         c["K"] = mat_json(d.K);
@@ -508,11 +509,19 @@ void write_report(const std::string& dir, const std::vector<CaseRun>& runs, cons
     const auto now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
     char when[64];
     std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-    const json doc = {{"title", title},
-                      {"generated", when},
-                      {"magadcs_version", kVersion},
-                      {"command", command},
-                      {"cases", cases}};
+    json extra = json::object();
+    for (const ReportExtra& e : extras) {
+      const std::string rel = "cases/extra_" + slug(e.key) + ".csv";
+      fs::create_directories(tmp / "cases");
+      write_csv(tmp / rel, e.result);
+      extra[e.key] = {{"history", rel}, {"title", e.title}, {"summary", summary_of(e.result)}, {"orbit_period_s", nullptr}};
+    }
+    json doc = {{"title", title},
+                {"generated", when},
+                {"magadcs_version", kVersion},
+                {"command", command},
+                {"cases", cases}};
+    if (!extras.empty()) doc["extra"] = extra;
     {
       std::ofstream f(tmp / "cases.json");
       f << doc.dump(1) << "\n";

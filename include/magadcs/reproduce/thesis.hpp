@@ -102,8 +102,15 @@ CaseRun run_scenario(const io::LoadedScenario& ls, const RunOptions& opt = {});
 // folder and DIR itself, if it exists, a folder. Creates DIR's missing parent folders.
 void check_output_folder(const std::string& dir);
 
+// A run shown on its own after the cases, e.g. the long-period moment of figure 6.9.
+struct ReportExtra {
+  std::string key;    // e.g. "long_moment"
+  std::string title;
+  sim::Result result;
+};
+
 void write_report(const std::string& dir, const std::vector<CaseRun>& runs, const std::string& title,
-                  const std::string& command);
+                  const std::string& command, const std::vector<ReportExtra>& extras = {});
 
 // The built-in HokieSat scenario of `magadcs run` without a scenario file (sec. 6.1, 6.3.2).
 const std::string& hokiesat_scenario_yaml();
