@@ -10,6 +10,7 @@
 #include "magadcs/control/design.hpp"
 #include "magadcs/field/loaders.hpp"
 #include "magadcs/orbit/elements.hpp"
+#include "magadcs/reproduce/thesis.hpp"
 
 namespace magadcs::control {
 namespace {
@@ -26,22 +27,8 @@ sim::Scenario hokiesat(const Eigen::Vector3d& inertia) {
   return sc;
 }
 
-Mat6 diag6(std::initializer_list<double> d) {
-  Vec6 v;
-  int i = 0;
-  for (double x : d) v[i++] = x;
-  return v.asDiagonal();
-}
-
-Mat36 rows(std::initializer_list<double> k) {
-  Mat36 K;
-  int i = 0;
-  for (double x : k) K(i / 6, i % 6) = x, ++i;
-  return K;
-}
-
 struct Case {
-  const char* eq;
+  std::string eq;
   Eigen::Vector3d inertia;
   Mat6 Q;
   Mat36 K_printed;
@@ -55,33 +42,21 @@ Design design_lqr(const sim::Scenario& sc, const Mat6& Q, Conventions conv) {
   return design(conv == Conventions::thesis ? apply_thesis_conventions(sc) : sc, spec);
 }
 
+// The printed gains the issue names (eq. 6.7, 6.9, 6.14, 6.17, 6.21), transcribed once in the
+// case list of src/reproduce/thesis.cpp.
 const std::vector<Case>& cases() {
-  static const std::vector<Case> c = {
-      {"6.7", {1.0, 1.4, 0.6}, diag6({1e-3, 1e-3, 1e-3, 1, 1, 1}),
-       rows({0.0014, 0, -0.0038, 16.1206, -0.1190, -1.1532,  //
-             -0.0001, 0.0051, 0, -0.0688, 29.7242, -0.0501,  //
-             0.0121, 0, 0.0056, -0.7335, 0.0334, 32.8568})},
-      {"6.9", {1.1, 1.0, 1.2}, diag6({1e-2, 1e-2, 1e-2, 1, 1, 1}),
-       rows({0.1272, 0.0001, -0.0916, 154.2954, 0.1902, -22.4310,  //
-             0.0006, 0.1268, 0.0001, 0.2020, 125.3893, 0.7256,     //
-             0.1110, 0, 0.0668, -8.7619, 0.1873, 146.5544})},
-      {"6.14", {1.0, 1.4, 0.6}, diag6({0.0131, 0.0065, 0.0062, 0.2206, 9.047, 2.9558}),
-       rows({0.0209, 0, -0.0085, 55.7854, -0.1676, -3.4864,       //
-             -0.0004, 0.0294, -0.0001, -0.1466, 71.5140, -0.0617,  //
-             0.0223, 0, 0.0305, -2.3105, 0.1207, 77.1279})},
-      {"6.17", {1.1, 1.0, 1.2}, diag6({0.0062, 0.0042, 0.0108, 0.9929, 3.9543, 0.7642}),
-       rows({0.1149, 0.0001, -0.0973, 151.3005, 0.1872, -27.7954,  //
-             0.0006, 0.0930, 0.0001, 0.1293, 107.4339, 0.7625,     //
-             0.0985, 0.0001, 0.0636, -10.8590, 0.2085, 137.1822})},
-      {"6.21", {1.0, 0.6, 1.4}, diag6({0.0327, 1.7620, 1.1213, 1.5065, 0.8573, 1.1942}),
-       rows({0.5392, -0.0030, -0.7248, 346.2718, -0.1119, -243.0317,  //
-             0.0026, 1.4267, 0.0001, 1.0490, 325.7985, 0.7905,        //
-             0.2346, -0.0026, 0.8619, -73.5638, -0.2331, 520.8340})},
-  };
+  static const std::vector<Case> c = [] {
+    std::vector<Case> v;
+    for (const char* eq : {"6.7", "6.9", "6.14", "6.17", "6.21"})
+      for (const auto& t : reproduce::thesis_cases())
+        if (t.K_equation == eq && t.K_printed) v.push_back({eq, t.inertia_kgm2, t.Q, *t.K_printed});
+    return v;
+  }();
   return c;
 }
 
 TEST(ThesisCases, CompatibilityGainsMatchPrinted) {
+  ASSERT_EQ(cases().size(), 5u);
   for (const Case& c : cases()) {
     const Design d = design_lqr(hokiesat(c.inertia), c.Q, Conventions::thesis);
     double worst = 0.0;
