@@ -116,7 +116,9 @@ void expect_verdicts(const CaseRun& r, Verdict ltv, Verdict nl) {
   ASSERT_TRUE(r.ltv && r.nonlinear && r.design);
   EXPECT_EQ(to_string(r.ltv->verdict), to_string(ltv)) << r.id;
   EXPECT_EQ(to_string(r.nonlinear->verdict), to_string(nl)) << r.id;
-  if (ltv == Verdict::converges) EXPECT_LT(r.design->floquet.spectral_radius, 1.0) << r.id;
+  if (ltv == Verdict::converges) {
+    EXPECT_LT(r.design->floquet.spectral_radius, 1.0) << r.id;
+  }
   if (ltv == Verdict::converges || nl == Verdict::converges) {
     EXPECT_TRUE(r.nonlinear->result.summary.settling_time_s.has_value()) << r.id;
   }
