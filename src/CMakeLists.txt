@@ -51,6 +51,8 @@ pkg_check_modules(NLOPT_CXX REQUIRED IMPORTED_TARGET nlopt_cxx)
 target_link_libraries(magadcs PUBLIC Eigen3::Eigen magadcs_options
   PRIVATE PkgConfig::ERFA yaml-cpp Boost::headers nlohmann_json::nlohmann_json
           PkgConfig::NLOPT_CXX ${MAGADCS_SLICOT_LIB} ${LAPACK_LIBRARIES} ${MAGADCS_GFORTRAN_LIB})
-target_compile_options(magadcs PRIVATE -fopenmp-simd)
+# -fno-math-errno: the library never reads errno, and with it set every std::sqrt carries a
+# compare and a branch to the libm call that would set it (the simulator's hot path has eight).
+target_compile_options(magadcs PRIVATE -fopenmp-simd -fno-math-errno)
 # where `magadcs run` finds the report script (tools/report/make_report.py)
 target_compile_definitions(magadcs PRIVATE MAGADCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

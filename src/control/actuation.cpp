@@ -7,27 +7,17 @@
 #include "magadcs/error.hpp"
 
 namespace magadcs::control {
-namespace {
-
-double checked_norm2(const Eigen::Vector3d& B) {
-  const double b2 = B.squaredNorm();
+void throw_unusable_field(double b2) {
   if (!std::isfinite(b2)) throw Error("magnetic field is not finite: no moment can be computed");
-  if (!(b2 > 0.0))
-    throw Error("magnetic field is zero: no magnetic moment can make a torque (eq. 4.13, 5.4)");
-  return b2;
+  throw Error("magnetic field is zero: no magnetic moment can make a torque (eq. 4.13, 5.4)");
 }
 
-}  // namespace
-
 Eigen::Vector3d moment_from_torque(const Eigen::Vector3d& g, const Eigen::Vector3d& B) {
-  const double b2 = checked_norm2(B);
-  const Eigen::Vector3d g_att = g - (g.dot(B) / b2) * B;  // eq. 4.11-4.12
-  return B.cross(g_att) / b2;                             // eq. 4.13
+  return moment_from_torque(g, B, B.squaredNorm());
 }
 
 Eigen::Vector3d moment_from_mapping(const Eigen::Vector3d& Mt, const Eigen::Vector3d& B) {
-  const double b2 = checked_norm2(B);
-  return B.cross(Mt) / std::sqrt(b2);  // eq. 5.4 with the sign of eq. 5.5 (errata item 2)
+  return moment_from_mapping(Mt, B, B.squaredNorm());
 }
 
 Eigen::Vector3d apply_limits(const Eigen::Vector3d& M, const MomentLimits& lim) {

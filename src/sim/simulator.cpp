@@ -26,6 +26,7 @@ namespace {
 namespace ode = boost::numeric::odeint;
 using X = std::array<double, 13>;  // q_bi (4), w_bi (3), r_eci (3), v_eci (3)
 constexpr double kSecondsPerYear = 365.25 * 86400.0;
+constexpr double kCoreRadius2_m2 = field::kCoreRadius_m * field::kCoreRadius_m;
 
 Quaternion q_of(const X& x) { return {x[0], x[1], x[2], x[3]}; }
 Eigen::Vector3d w_of(const X& x) { return {x[4], x[5], x[6]}; }
@@ -45,7 +46,7 @@ struct Eval {
 // the step). Inline: a tumbling body changes branch often, so all four are here.
 using M3 = std::array<std::array<double, 3>, 3>;  // a 3x3 matrix as plain scalars, R[row][col]
 
-inline Quaternion shepperd(const M3& R) {
+[[gnu::always_inline]] inline Quaternion shepperd(const M3& R) {
   const double tr = R[0][0] + R[1][1] + R[2][2];
   const double d0 = 1.0 + 2.0 * R[0][0] - tr, d1 = 1.0 + 2.0 * R[1][1] - tr, d2 = 1.0 + 2.0 * R[2][2] - tr,
                d3 = 1.0 + tr;
@@ -63,8 +64,10 @@ inline Quaternion shepperd(const M3& R) {
     k = 3;
     dk = d3;
   }
+  // dk >= 1 for a rotation (the four d sum to 4). The square root and the quotient run side by
+  // side: 1 / (4 |q_k|) = 0.5 s / dk rather than 0.5 / s, one latency off the chain.
   const double s = std::sqrt(std::max(dk, 0.0));  // = 2 |q_k|
-  const double f = 0.5 / s;                      // 1 / (4 |q_k|)
+  const double f = 0.5 * s * (1.0 / dk);          // 1 / (4 |q_k|)
   double q1, q2, q3, q4;
   switch (k) {
     case 3:
@@ -104,7 +107,10 @@ class Plant {
         j2_(sc.j2),
         gg_(sc.gravity_gradient),
         mu_(sc.mu),
-        res_(sc.spacecraft.residual_dipole_Am2) {
+        res_(sc.spacecraft.residual_dipole_Am2),
+        dipole_(sc.field.dipole.has_value()),
+        m_ecef_(dipole_ ? sc.field.dipole->parameters().m_hat_ecef : Eigen::Vector3d::Zero()),
+        k_dipole_(dipole_ ? sc.field.dipole->strength_Tm3() : 0.0) {
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) {
         I_[i][j] = sc.spacecraft.inertia.matrix()(i, j);
@@ -112,23 +118,27 @@ class Plant {
       }
   }
 
-  [[gnu::always_inline]] Eigen::Vector3d field_eci(double t, const Eigen::Vector3d& r) {
-    if (t != trig_t_) {  // the Earth rotation angle (eq. 3.19), cached per time: RK stages share times
-      if (t - trig_t_ == half_step_s_ && trig_chain_ < 8) {
-        // RK4 moves by half steps: turn the cached angle by the half step's (rounding 1e-16 per
-        // turn; a fresh sine and cosine every ninth time keeps it from adding up)
-        const double c = trig_c_ * half_c_ - trig_s_ * half_s_;
-        trig_s_ = trig_s_ * half_c_ + trig_c_ * half_s_;
-        trig_c_ = c;
-        ++trig_chain_;
-      } else {
-        const double th = theta0_ + sc_.field.earth_rate_radps * t;
-        trig_c_ = std::cos(th);
-        trig_s_ = std::sin(th);
-        trig_chain_ = 0;
-      }
-      trig_t_ = t;
+  // The Earth rotation angle (eq. 3.19) as its cosine and sine, cached per time: RK stages share times.
+  [[gnu::always_inline]] void turn_earth(double t) {
+    if (t == trig_t_) return;
+    if (t - trig_t_ == half_step_s_ && trig_chain_ < 8) {
+      // RK4 moves by half steps: turn the cached angle by the half step's (rounding 1e-16 per
+      // turn; a fresh sine and cosine every ninth time keeps it from adding up)
+      const double c = trig_c_ * half_c_ - trig_s_ * half_s_;
+      trig_s_ = trig_s_ * half_c_ + trig_c_ * half_s_;
+      trig_c_ = c;
+      ++trig_chain_;
+    } else {
+      const double th = theta0_ + sc_.field.earth_rate_radps * t;
+      trig_c_ = std::cos(th);
+      trig_s_ = std::sin(th);
+      trig_chain_ = 0;
     }
+    trig_t_ = t;
+  }
+
+  [[gnu::always_inline]] Eigen::Vector3d field_eci(double t, const Eigen::Vector3d& r) {
+    turn_earth(t);
     const double c = trig_c_, s = trig_s_;
     const Eigen::Vector3d r_e(c * r.x() + s * r.y(), -s * r.x() + c * r.y(), r.z());  // ECI -> ECEF
     const Eigen::Vector3d B_e =
@@ -218,96 +228,181 @@ class Plant {
   // The right-hand side alone, fused, for everything but a continuous controller that asks
   // for dB/dt (which takes evaluate()): the equations of evaluate() in scalars, inline, with no
   // Eval record and no checks on the way (a non-finite state is caught after the step by
-  // normalise(); the controller checks its field). The orbit's part depends on r, v and t only,
-  // so the processor overlaps it with the attitude's chain.
+  // normalise(); the controller checks its field). It is two halves: the orbit's (orbit_stage:
+  // r, v and t alone) and the attitude's (attitude_rhs, given the orbit's stage), which the
+  // fixed-step RK4 calls stage by stage (rk4_step_fused).
   [[gnu::always_inline]] void rhs_fast(double t, const X& x, X& dx) {
-    ++rhs_;
-    const double q1 = x[0], q2 = x[1], q3 = x[2], q4 = x[3];
-    const double w1 = x[4], w2 = x[5], w3 = x[6];
-    const double rx = x[7], ry = x[8], rz = x[9], vx = x[10], vy = x[11], vz = x[12];
+    OrbitStage o;
+    orbit_stage(t, &x[7], o);
+    attitude_rhs(o, t, &x[0], &dx[0]);
+    dx[7] = x[10], dx[8] = x[11], dx[9] = x[12];
+    dx[10] = o.a[0], dx[11] = o.a[1], dx[12] = o.a[2];
+  }
+
+  // What the attitude's right-hand side takes from the orbit at one stage (t, r, v).
+  struct OrbitStage {
+    double q_oi[4];       // the orbital frame (sec. 3.2.1) as a quaternion, R(q_oi) = R_oi
+    double o2[3], o3[3];  // its axes o2 (minus the orbit normal) and o3 (nadir) in ECI
+    double woy, woz;      // w_oi in orbital axes: (0, woy, woz)
+    double B[3], B2;      // the field in ECI [T] and |B|^2
+    double mu_r3;         // mu / r^3
+    double a[3];          // gravitational acceleration in ECI (eq. 3.12, or with J2)
+  };
+
+  // The orbit's half at (t, rv = r, v in ECI).
+  [[gnu::always_inline]] void orbit_stage(double t, const double* rv, OrbitStage& o) {
+    const double rx = rv[0], ry = rv[1], rz = rv[2], vx = rv[3], vy = rv[4], vz = rv[5];
     // orbital frame (sec. 3.2.1): o3 = -r/|r|, o2 = -h/|h|, o1 = o2 x o3
     const double hx = ry * vz - rz * vy, hy = rz * vx - rx * vz, hz = rx * vy - ry * vx;
     const double r2 = rx * rx + ry * ry + rz * rz;
-    const double inv_r = 1.0 / std::sqrt(r2);
-    const double hn = std::sqrt(hx * hx + hy * hy + hz * hz);
-    const double inv_h = 1.0 / hn;
+    // 1/|r| = |r| / r^2 and 1/|h| = |h| / h^2: square root and quotient side by side, not in turn
+    const double inv_r = std::sqrt(r2) * (1.0 / r2);
+    const double h2 = hx * hx + hy * hy + hz * hz;
+    const double hn = std::sqrt(h2);
+    const double inv_h = hn * (1.0 / h2);
     const double mu_r3 = mu_ * inv_r * inv_r * inv_r;
+    o.mu_r3 = mu_r3;
     const double o2x = -inv_h * hx, o2y = -inv_h * hy, o2z = -inv_h * hz;
     const double o3x = -inv_r * rx, o3y = -inv_r * ry, o3z = -inv_r * rz;
     const double o1x = o2y * o3z - o2z * o3y, o1y = o2z * o3x - o2x * o3z, o1z = o2x * o3y - o2y * o3x;
-    double ax, ay, az, woy, woz = 0.0;
+    o.o2[0] = o2x, o.o2[1] = o2y, o.o2[2] = o2z;
+    o.o3[0] = o3x, o.o3[1] = o3y, o.o3[2] = o3z;
+    const M3 R_oi = {{{o1x, o1y, o1z}, {o2x, o2y, o2z}, {o3x, o3y, o3z}}};  // rows o1, o2, o3
+    const Quaternion q_oi = shepperd(R_oi);
+    for (int i = 0; i < 4; ++i) o.q_oi[i] = q_oi.coeffs()[i];
     if (j2_) {
       const Eigen::Vector3d r(rx, ry, rz), v(vx, vy, vz);
       const Eigen::Vector3d a = orbit::gravity_accel_eci(r, true, mu_);
       const Eigen::Vector3d wo = orbit::w_oi_o_radps({r, v}, Eigen::Vector3d(a + mu_r3 * r));
-      ax = a.x(), ay = a.y(), az = a.z(), woy = wo.y(), woz = wo.z();
+      o.a[0] = a.x(), o.a[1] = a.y(), o.a[2] = a.z(), o.woy = wo.y(), o.woz = wo.z();
     } else {
-      ax = -mu_r3 * rx, ay = -mu_r3 * ry, az = -mu_r3 * rz;  // eq. 3.12
-      woy = -hn / r2;                                        // eq. 5.15 with the true rate
+      o.a[0] = -mu_r3 * rx, o.a[1] = -mu_r3 * ry, o.a[2] = -mu_r3 * rz;  // eq. 3.12
+      o.woy = -hn * inv_r * inv_r;                                       // eq. 5.15 with the true rate
+      o.woz = 0.0;
     }
-    const Eigen::Vector3d B_i = field_eci(t, Eigen::Vector3d(rx, ry, rz));
-    // R_bi of the (not yet renormalised) stage quaternion: eq. 3.24 divided by |q|^2
-    const double sc = 1.0 / (q1 * q1 + q2 * q2 + q3 * q3 + q4 * q4);
-    const double d = (q4 * q4 - q1 * q1 - q2 * q2 - q3 * q3) * sc;
-    const double tw = 2.0 * sc;
-    const double R[3][3] = {{d + tw * q1 * q1, tw * (q1 * q2 + q4 * q3), tw * (q1 * q3 - q4 * q2)},
-                            {tw * (q2 * q1 - q4 * q3), d + tw * q2 * q2, tw * (q2 * q3 + q4 * q1)},
-                            {tw * (q3 * q1 + q4 * q2), tw * (q3 * q2 - q4 * q1), d + tw * q3 * q3}};
-    // R_bo = R_bi R_oi^T: its columns are the orbital axes in body components
-    M3 Rbo;
+    if (dipole_) {
+      // eq. 2.49 in ECI with m turned by the Earth rotation angle (eq. 2.47-2.48), and the 1/|r|
+      // of the orbital frame: DipoleField::ecef's operations in the other frame
+      if (!(r2 >= kCoreRadius2_m2)) throw Error("dipole field: radius is inside the Earth's core (3485 km)");
+      turn_earth(t);
+      const double c = trig_c_, s = trig_s_;
+      const double mx = c * m_ecef_.x() - s * m_ecef_.y(), my = s * m_ecef_.x() + c * m_ecef_.y(), mz = m_ecef_.z();
+      const double k = k_dipole_ * inv_r * inv_r * inv_r;
+      const double f = 3.0 * (mx * rx + my * ry + mz * rz) * inv_r * inv_r;
+      o.B[0] = k * (f * rx - mx), o.B[1] = k * (f * ry - my), o.B[2] = k * (f * rz - mz);
+    } else {
+      const Eigen::Vector3d B = field_eci(t, Eigen::Vector3d(rx, ry, rz));
+      o.B[0] = B.x(), o.B[1] = B.y(), o.B[2] = B.z();
+    }
+    o.B2 = o.B[0] * o.B[0] + o.B[1] * o.B[1] + o.B[2] * o.B[2];  // = |B_b|^2: R_bi is a rotation
+  }
+
+  // The attitude's half: qw = q_bi (4), w_bi (3) -> their rates (eq. 3.42, 3.34).
+  [[gnu::always_inline]] void attitude_rhs(const OrbitStage& o, double t, const double* qw, double* d) {
+    ++rhs_;
+    const double q1 = qw[0], q2 = qw[1], q3 = qw[2], q4 = qw[3];
+    const double w1 = qw[4], w2 = qw[5], w3 = qw[6];
+    // R_bi of the (not yet renormalised) stage quaternion: eq. 3.24 divided by |q|^2. The
+    // division is applied to the products below, so that it runs beside them, not before them.
+    const double n2 = q1 * q1 + q2 * q2 + q3 * q3 + q4 * q4;
+    const double sc = 1.0 / n2;
+    const double d0 = q4 * q4 - q1 * q1 - q2 * q2 - q3 * q3;
+    const double R[3][3] = {{d0 + 2 * q1 * q1, 2 * (q1 * q2 + q4 * q3), 2 * (q1 * q3 - q4 * q2)},
+                            {2 * (q2 * q1 - q4 * q3), d0 + 2 * q2 * q2, 2 * (q2 * q3 + q4 * q1)},
+                            {2 * (q3 * q1 + q4 * q2), 2 * (q3 * q2 - q4 * q1), d0 + 2 * q3 * q3}};  // |q|^2 R_bi
+    // the orbital axes o2, o3 and the field in body components: columns 2, 3 of R_bo = R_bi R_oi^T
+    double c2[3], c3[3], b[3];
     for (int i = 0; i < 3; ++i) {
-      Rbo[i][0] = R[i][0] * o1x + R[i][1] * o1y + R[i][2] * o1z;
-      Rbo[i][1] = R[i][0] * o2x + R[i][1] * o2y + R[i][2] * o2z;
-      Rbo[i][2] = R[i][0] * o3x + R[i][1] * o3y + R[i][2] * o3z;
+      c2[i] = (R[i][0] * o.o2[0] + R[i][1] * o.o2[1] + R[i][2] * o.o2[2]) * sc;
+      c3[i] = (R[i][0] * o.o3[0] + R[i][1] * o.o3[1] + R[i][2] * o.o3[2]) * sc;
+      b[i] = (R[i][0] * o.B[0] + R[i][1] * o.B[1] + R[i][2] * o.B[2]) * sc;
     }
-    const double bx = R[0][0] * B_i.x() + R[0][1] * B_i.y() + R[0][2] * B_i.z();
-    const double by = R[1][0] * B_i.x() + R[1][1] * B_i.y() + R[1][2] * B_i.z();
-    const double bz = R[2][0] * B_i.x() + R[2][1] * B_i.y() + R[2][2] * B_i.z();
     // w_bo = w_bi - R_bo w_oi_o (eq. 3.29)
-    const double wb1 = w1 - Rbo[0][1] * woy - Rbo[0][2] * woz, wb2 = w2 - Rbo[1][1] * woy - Rbo[1][2] * woz,
-                 wb3 = w3 - Rbo[2][1] * woy - Rbo[2][2] * woz;
+    const double wb1 = w1 - c2[0] * o.woy - c3[0] * o.woz, wb2 = w2 - c2[1] * o.woy - c3[1] * o.woz,
+                 wb3 = w3 - c2[2] * o.woy - c3[2] * o.woz;
     Eigen::Vector3d M = held_;
     if (continuous_) {
-      control::Measurement m;
-      m.t_s = t;
-      m.q_bo = shepperd(Rbo);
-      m.w_bo_radps = {wb1, wb2, wb3};
-      m.w_bi_radps = {w1, w2, w3};
-      m.B_body_T = {bx, by, bz};
-      M = pd_ != nullptr ? pd_->command(m) : ctrl_.command(m);  // a final class: no virtual call
+      // q_bo = q_bi q_oi^* / |q_bi| (R(a b) = R(a) R(b), eq. 3.24): a product, where Shepperd's
+      // method on R_bo would put a square root and a quotient on the attitude's chain
+      const double p1 = -o.q_oi[0], p2 = -o.q_oi[1], p3 = -o.q_oi[2], p4 = o.q_oi[3];
+      const double inv_n = std::sqrt(n2) * sc;  // 1 / |q|
+      const Quaternion q_bo((q4 * p1 + p4 * q1 - (q2 * p3 - q3 * p2)) * inv_n,
+                            (q4 * p2 + p4 * q2 - (q3 * p1 - q1 * p3)) * inv_n,
+                            (q4 * p3 + p4 * q3 - (q1 * p2 - q2 * p1)) * inv_n,
+                            (q4 * p4 - (q1 * p1 + q2 * p2 + q3 * p3)) * inv_n);
+      if (pd_ != nullptr) {
+        M = pd_->command(q_bo, {wb1, wb2, wb3}, {b[0], b[1], b[2]}, o.B2);  // inline: a final class
+      } else {
+        control::Measurement m;
+        m.t_s = t;
+        m.q_bo = q_bo;
+        m.w_bo_radps = {wb1, wb2, wb3};
+        m.w_bi_radps = {w1, w2, w3};
+        m.B_body_T = {b[0], b[1], b[2]};
+        M = ctrl_.command(m);
+      }
     }
     if (limited_) M = control::apply_limits(M, sc_.spacecraft.limits);
     const double mx = M.x() + res_.x(), my = M.y() + res_.y(), mz = M.z() + res_.z();
     // torques: M x B (eq. 3.45) and 3 mu/r^3 o3 x I o3 (eq. 3.43), o3 the nadir in body axes
-    double g1 = my * bz - mz * by, g2 = mz * bx - mx * bz, g3 = mx * by - my * bx;
+    double g1 = my * b[2] - mz * b[1], g2 = mz * b[0] - mx * b[2], g3 = mx * b[1] - my * b[0];
     if (gg_) {
-      const double n1 = Rbo[0][2], n2 = Rbo[1][2], n3 = Rbo[2][2];
-      const double i1 = I_[0][0] * n1 + I_[0][1] * n2 + I_[0][2] * n3;
-      const double i2 = I_[1][0] * n1 + I_[1][1] * n2 + I_[1][2] * n3;
-      const double i3 = I_[2][0] * n1 + I_[2][1] * n2 + I_[2][2] * n3;
-      const double k = 3.0 * mu_r3;
-      g1 += k * (n2 * i3 - n3 * i2), g2 += k * (n3 * i1 - n1 * i3), g3 += k * (n1 * i2 - n2 * i1);
+      const double n1 = c3[0], n2b = c3[1], n3 = c3[2];
+      const double i1 = I_[0][0] * n1 + I_[0][1] * n2b + I_[0][2] * n3;
+      const double i2 = I_[1][0] * n1 + I_[1][1] * n2b + I_[1][2] * n3;
+      const double i3 = I_[2][0] * n1 + I_[2][1] * n2b + I_[2][2] * n3;
+      const double k = 3.0 * o.mu_r3;
+      g1 += k * (n2b * i3 - n3 * i2), g2 += k * (n3 * i1 - n1 * i3), g3 += k * (n1 * i2 - n2b * i1);
     }
     // Euler's equations (eq. 3.34) and the kinematics (eq. 3.42)
     if (diagonal_) {  // eq. 3.35
-      dx[4] = ((I_[1][1] - I_[2][2]) * w2 * w3 + g1) * Iinv_[0][0];
-      dx[5] = ((I_[2][2] - I_[0][0]) * w3 * w1 + g2) * Iinv_[1][1];
-      dx[6] = ((I_[0][0] - I_[1][1]) * w1 * w2 + g3) * Iinv_[2][2];
+      d[4] = ((I_[1][1] - I_[2][2]) * w2 * w3 + g1) * Iinv_[0][0];
+      d[5] = ((I_[2][2] - I_[0][0]) * w3 * w1 + g2) * Iinv_[1][1];
+      d[6] = ((I_[0][0] - I_[1][1]) * w1 * w2 + g3) * Iinv_[2][2];
     } else {
       const double h1 = I_[0][0] * w1 + I_[0][1] * w2 + I_[0][2] * w3;
       const double h2 = I_[1][0] * w1 + I_[1][1] * w2 + I_[1][2] * w3;
       const double h3 = I_[2][0] * w1 + I_[2][1] * w2 + I_[2][2] * w3;
       const double e1 = g1 - (w2 * h3 - w3 * h2), e2 = g2 - (w3 * h1 - w1 * h3), e3 = g3 - (w1 * h2 - w2 * h1);
-      dx[4] = Iinv_[0][0] * e1 + Iinv_[0][1] * e2 + Iinv_[0][2] * e3;
-      dx[5] = Iinv_[1][0] * e1 + Iinv_[1][1] * e2 + Iinv_[1][2] * e3;
-      dx[6] = Iinv_[2][0] * e1 + Iinv_[2][1] * e2 + Iinv_[2][2] * e3;
+      d[4] = Iinv_[0][0] * e1 + Iinv_[0][1] * e2 + Iinv_[0][2] * e3;
+      d[5] = Iinv_[1][0] * e1 + Iinv_[1][1] * e2 + Iinv_[1][2] * e3;
+      d[6] = Iinv_[2][0] * e1 + Iinv_[2][1] * e2 + Iinv_[2][2] * e3;
     }
-    dx[0] = 0.5 * (q4 * w1 - q3 * w2 + q2 * w3);
-    dx[1] = 0.5 * (q3 * w1 + q4 * w2 - q1 * w3);
-    dx[2] = 0.5 * (-q2 * w1 + q1 * w2 + q4 * w3);
-    dx[3] = 0.5 * (-q1 * w1 - q2 * w2 - q3 * w3);
-    dx[7] = vx, dx[8] = vy, dx[9] = vz;
-    dx[10] = ax, dx[11] = ay, dx[12] = az;
+    d[0] = 0.5 * (q4 * w1 - q3 * w2 + q2 * w3);
+    d[1] = 0.5 * (q3 * w1 + q4 * w2 - q1 * w3);
+    d[2] = 0.5 * (-q2 * w1 + q1 * w2 + q4 * w3);
+    d[3] = 0.5 * (-q1 * w1 - q2 * w2 - q3 * w3);
+  }
+
+  // One classic Runge-Kutta step of the fused right-hand side, the tableau of rk4_step: the
+  // orbit's four stages first (they depend on r, v and t alone), then the attitude's four, each
+  // given its orbit stage. Measured beside rk4_step on the fused right-hand side and beside
+  // working the orbit one step ahead: the fastest of the three (docs/PERFORMANCE.md).
+  void rk4_step_fused(X& x, double t, double dt) {
+    const double dt2 = dt / 2, dt3 = dt / 3, dt6 = dt / 6;
+    const std::array<double, 6> xo{x[7], x[8], x[9], x[10], x[11], x[12]};
+    std::array<double, 6> xo1 = xo, xot = xo, ko{};
+    OrbitStage st[4];
+    static constexpr double c[4] = {0.0, 0.5, 0.5, 1.0};  // stage times, in steps
+    static constexpr double w[4] = {1.0 / 6, 1.0 / 3, 1.0 / 3, 1.0 / 6};
+    for (int j = 0; j < 4; ++j) {
+      if (j > 0)
+        for (int i = 0; i < 6; ++i) xot[i] = xo[i] + (c[j] * dt) * ko[i];
+      orbit_stage(t + c[j] * dt, xot.data(), st[j]);
+      for (int i = 0; i < 3; ++i) ko[i] = xot[3 + i], ko[3 + i] = st[j].a[i];
+      for (int i = 0; i < 6; ++i) xo1[i] += (w[j] * dt) * ko[i];
+    }
+    std::array<double, 7> xa{}, k1{}, k2{}, k3{}, k4{}, xt{};
+    for (int i = 0; i < 7; ++i) xa[i] = x[i];
+    attitude_rhs(st[0], t, xa.data(), k1.data());
+    for (int i = 0; i < 7; ++i) xt[i] = xa[i] + dt2 * k1[i];
+    attitude_rhs(st[1], t + dt2, xt.data(), k2.data());
+    for (int i = 0; i < 7; ++i) xt[i] = xa[i] + dt2 * k2[i];
+    attitude_rhs(st[2], t + dt2, xt.data(), k3.data());
+    for (int i = 0; i < 7; ++i) xt[i] = xa[i] + dt * k3[i];
+    attitude_rhs(st[3], t + dt, xt.data(), k4.data());
+    for (int i = 0; i < 7; ++i) x[i] = xa[i] + dt6 * k1[i] + dt3 * k2[i] + dt3 * k3[i] + dt6 * k4[i];
+    for (int i = 0; i < 6; ++i) x[7 + i] = xo1[i];
   }
 
   void sample(double t, const X& x) {
@@ -316,6 +411,7 @@ class Plant {
     held_ = ctrl_.command(measurement(t, e, x));
   }
   [[nodiscard]] bool continuous() const { return continuous_; }
+  [[nodiscard]] bool fused() const { return fast_; }
   [[nodiscard]] long rhs_evaluations() const { return rhs_; }
 
  private:
@@ -341,14 +437,18 @@ class Plant {
   bool gg_;
   double mu_;
   Eigen::Vector3d res_;          // residual dipole [A m^2]
+  bool dipole_;                  // the field is a dipole: B in ECI from m turned with the Earth
+  Eigen::Vector3d m_ecef_;       // its unit axis in ECEF
+  double k_dipole_;              // a^3 H0 [T m^3]
   double I_[3][3]{}, Iinv_[3][3]{};  // inertia [kg m^2] and its inverse
 };
 
 void normalise(X& x) {
-  const double n = std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3]);
+  const double n2 = x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3];
+  const double n = std::sqrt(n2);
   if (!std::isfinite(n) || n == 0.0)
     throw Error("simulation diverged: the attitude quaternion is not finite");
-  const double inv = 1.0 / n;
+  const double inv = n * (1.0 / n2);  // = 1 / n, square root and quotient side by side
   for (int i = 0; i < 4; ++i) x[static_cast<std::size_t>(i)] *= inv;
 }
 
@@ -490,7 +590,11 @@ Result simulate(const Scenario& sc, const control::Controller& controller) {
       const double room = t_stop - t;
       if (sc.integrator.method == Integrator::rk4) {
         const double h = std::min(sc.integrator.step_s, room);
-        rk4_step(plant, x, t, h);
+        if (plant.fused()) {
+          plant.rk4_step_fused(x, t, h);
+        } else {
+          rk4_step(plant, x, t, h);
+        }
         t = (h == room) ? t_stop : t + h;
         normalise(x);
         ++sum.steps;

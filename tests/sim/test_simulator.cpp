@@ -113,6 +113,72 @@ TEST(Simulator, IntegratorsAgree) {
   EXPECT_LT((q[1] - q[2]).norm(), 1e-6);
 }
 
+// The fused right-hand side (scalars, q_bo as a quaternion product, the dipole in ECI) against
+// the plain one (evaluate(): Eigen, Shepperd's method on R_bo, DipoleField::ecef, the library's
+// torque functions), which the simulator takes for a controller that asks for dB/dt. A P-D law
+// that asks for dB/dt and ignores it forces the plain path on the same problem: full inertia, J2,
+// a residual dipole, per-axis limits that clip, both moment laws, an eccentric orbit. The two
+// differ by rounding only: with RK4 (the same steps, so the right-hand sides alone differ), 1e-12
+// in q_bi and 1e-12 rad/s in w_bi after one orbit; measured 3e-14 and 1.5e-16. A slip in any term
+// (e.g. the transport term of w_bo, 1e-3 rad/s) would show at 1e-4 or more. (An adaptive
+// integrator is no judge here: rounding moves its steps about the kinks of the clipping limits,
+// and DOPRI5 at rtol 1e-12 then parts by 2e-8.) The adaptive integrators call the same two halves
+// of the fused right-hand side (IntegratorsAgree above).
+class PdAskingForFieldRate final : public control::Controller {
+ public:
+  explicit PdAskingForFieldRate(const control::PdController& pd) : pd_(pd) {}
+  [[nodiscard]] std::string name() const override { return "pd-plain"; }
+  Eigen::Vector3d command(const control::Measurement& m) override { return pd_.command(m); }
+  [[nodiscard]] bool needs_field_rate() const override { return true; }
+  [[nodiscard]] std::unique_ptr<control::Controller> clone() const override {
+    return std::make_unique<PdAskingForFieldRate>(*this);
+  }
+
+ private:
+  control::PdController pd_;
+};
+
+TEST(Simulator, FusedRightHandSideMatchesThePlainOne) {
+  Scenario sc = base_scenario();
+  sc.orbit0 = orbit::to_state({7200e3, 0.05, 63.0 * kDeg, 40.0 * kDeg, 70.0 * kDeg, 10.0 * kDeg});
+  Eigen::Matrix3d I;
+  I << 1.0, 0.05, -0.02, 0.05, 1.4, 0.03, -0.02, 0.03, 0.6;
+  sc.spacecraft.inertia = Inertia(I);
+  sc.spacecraft.residual_dipole_Am2 = Eigen::Vector3d(2e-3, -1e-3, 5e-4);
+  sc.spacecraft.limits.max_Am2 = Eigen::Vector3d(0.02, 0.02, 0.02);
+  sc.j2 = true;
+  sc.q_bo0 = Quaternion::from_axis_angle({1, -2, 0.5}, 40 * kDeg);
+  sc.w0_radps = Eigen::Vector3d(2e-3, -1e-3, 1.5e-3);
+  sc.duration_s = orbit::period_s(7200e3);
+  sc.output_step_s = sc.duration_s / 4;
+  Eigen::Matrix3d Kp, Kd;
+  Kp << 0.5, 0.1, 0.0, -0.1, 0.6, 0.05, 0.0, 0.02, 0.4;
+  Kd = 40.0 * Kp;
+  for (Integrator m : {Integrator::rk4}) {
+    for (control::MomentLaw law : {control::MomentLaw::mapping, control::MomentLaw::projection}) {
+      sc.integrator.method = m;
+      sc.integrator.step_s = 1.0;
+      const double bound_q = 1e-12, bound_w = 1e-12;
+      const double gain = law == control::MomentLaw::projection ? 1e-5 : 1.0;  // torque or moment
+      const control::PdController pd(gain * Kp, gain * Kd, law);
+      const Result fused = simulate(sc, pd);
+      const Result plain = simulate(sc, PdAskingForFieldRate(pd));
+      ASSERT_EQ(fused.history.size(), plain.history.size());
+      const Sample& a = fused.history.back();
+      const Sample& b = plain.history.back();
+      const double dq = (a.q_bi.coeffs() - b.q_bi.coeffs()).norm();
+      const double dw = (a.w_bi_radps - b.w_bi_radps).norm();
+      const double dr = (fused.history.back().M_applied_Am2 - plain.history.back().M_applied_Am2).norm();
+      EXPECT_LT(dq, bound_q) << "integrator " << static_cast<int>(m) << " law " << static_cast<int>(law);
+      EXPECT_LT(dw, bound_w) << "integrator " << static_cast<int>(m) << " law " << static_cast<int>(law);
+      EXPECT_GT(a.pointing_error_rad, 1e-3);  // a run that moved: the comparison is not trivial
+      std::cout << "[ measured ] fused vs plain right-hand side, integrator " << static_cast<int>(m) << ", law "
+                << static_cast<int>(law) << ": |dq| " << dq << ", |dw| " << dw << " rad/s, |dM| " << dr
+                << " A m^2\n";
+    }
+  }
+}
+
 TEST(Simulator, BadScenariosAreErrors) {
   const control::NoControl none;
   Scenario sc = base_scenario();

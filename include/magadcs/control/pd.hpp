@@ -9,11 +9,21 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 
 #include "magadcs/control/actuation.hpp"
 #include "magadcs/control/controller.hpp"
 
 namespace magadcs::control {
+
+// The attitude error vector theta = 2 sign(q4) q (rad, small-angle Euler angles).
+[[gnu::always_inline]] inline Eigen::Vector3d attitude_error(const Quaternion& q_bo) {
+  const double n2 = q_bo.coeffs().squaredNorm();
+  // unit already (the simulator's q_bo is) to rounding: skip the square root
+  if (std::abs(n2 - 1.0) < 1e-14) return (q_bo.scalar() < 0.0 ? -2.0 : 2.0) * q_bo.coeffs().head<3>();
+  const Quaternion q = q_bo.normalized();
+  return (q.scalar() < 0.0 ? -2.0 : 2.0) * q.vec();
+}
 
 class PdController final : public Controller {
  public:
@@ -21,14 +31,25 @@ class PdController final : public Controller {
   PdController(const Eigen::Matrix3d& Kp, const Eigen::Matrix3d& Kd, MomentLaw law,
                double sample_period_s = 0.0);
   [[nodiscard]] std::string name() const override { return "pd"; }
-  Eigen::Vector3d command(const Measurement& m) override;
+  Eigen::Vector3d command(const Measurement& m) override {
+    return command(m.q_bo, m.w_bo_radps, m.B_body_T, m.B_body_T.squaredNorm());
+  }
+  // command() with |B|^2 given (inline, for the simulator's right-hand side).
+  [[gnu::always_inline]] Eigen::Vector3d command(const Quaternion& q_bo, const Eigen::Vector3d& w_bo_radps,
+                          const Eigen::Vector3d& B_body_T, double B2_T2) const {
+    const Eigen::Vector3d u = demand(q_bo, w_bo_radps);
+    return law_ == MomentLaw::projection ? moment_from_torque(u, B_body_T, B2_T2)
+                                         : moment_from_mapping(u, B_body_T, B2_T2);
+  }
   [[nodiscard]] double sample_period_s() const override { return period_; }
   [[nodiscard]] std::unique_ptr<Controller> clone() const override {
     return std::make_unique<PdController>(*this);
   }
 
   // The law's output before it is made perpendicular to B.
-  [[nodiscard]] Eigen::Vector3d demand(const Quaternion& q_bo, const Eigen::Vector3d& w_bo_radps) const;
+  [[nodiscard, gnu::always_inline]] Eigen::Vector3d demand(const Quaternion& q_bo, const Eigen::Vector3d& w_bo_radps) const {
+    return -(Kp_ * attitude_error(q_bo) + Kd_ * w_bo_radps);  // eq. 5.40
+  }
 
  private:
   Eigen::Matrix3d Kp_;
@@ -36,8 +57,5 @@ class PdController final : public Controller {
   MomentLaw law_;
   double period_;
 };
-
-// The attitude error vector theta = 2 sign(q4) q (rad, small-angle Euler angles).
-Eigen::Vector3d attitude_error(const Quaternion& q_bo);
 
 }  // namespace magadcs::control

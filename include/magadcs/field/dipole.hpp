@@ -47,6 +47,8 @@ class DipoleField {
                                      double reference_radius_m = 6371.2e3);
 
   [[nodiscard]] const DipoleParameters& parameters() const { return p_; }
+  // a^3 H0 [T m^3]: B(R) = (a^3 H0 / R^3) [3 (m.R^) R^ - m] (eq. 2.46)
+  [[nodiscard]] double strength_Tm3() const { return k_; }
   // Field [T] in ECEF at an ECEF position [m]; throws Error inside the core radius.
   [[nodiscard]] Eigen::Vector3d ecef(const Eigen::Vector3d& r_ecef_m) const;
   // Field [T] in ECI at an ECI position [m], the Earth turned by theta_g (eq. 2.47-2.49).
