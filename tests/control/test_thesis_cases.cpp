@@ -5,6 +5,8 @@
 // quadrant-correct dipole or IGRF the entries differ by 25-40 %).
 #include <gtest/gtest.h>
 
+#include <Eigen/QR>
+#include <algorithm>
 #include <cmath>
 
 #include "magadcs/control/design.hpp"
@@ -225,6 +227,89 @@ TEST(ThesisCases, InvertedSpacecraftRecovers) {
   expect_verdicts(r, Verdict::converges, Verdict::converges);
   EXPECT_GT(r.nonlinear->result.history.front().pointing_error_rad, 178.0 * M_PI / 180.0);
   EXPECT_TRUE(r.agrees_with_thesis) << r.note;
+}
+
+}  // namespace
+}  // namespace magadcs::reproduce
+
+namespace magadcs::reproduce {
+namespace {
+
+// Errata item 9: the six-day oscillation of the moment in figure 6.9 (sec. 6.3.2). The physical
+// model gives no such period: once the attitude has converged, the persistent moment (forced by
+// the eccentricity) repeats every day. What gives a six-day envelope is a plot of samples taken
+// about once per orbit: a step 30 s longer than the orbital period T sees the pattern within
+// the orbit drift by 30 s per orbit, and its twice-per-orbit part comes round every
+// T^2 / (2 * 30 s) = 5.9 days (docs/thesis.md). Both halves are asserted.
+struct Series {
+  std::vector<double> t, m;  // time [s] and |M| [A m^2] after the first day
+};
+
+Series moment_series(double days, double output_step_s) {
+  const ThesisCase& c = thesis_case("6.3.2-lqr-gg");
+  sim::Scenario sc = case_scenario(c, control::Conventions::physical, RateReading::w_bo_degps);
+  sc.duration_s = days * 86400.0;
+  sc.output_step_s = output_step_s;
+  control::DesignSpec spec = case_spec(c, control::Conventions::physical);
+  spec.floquet_check = false;
+  const control::Design d = control::design(sc, spec);
+  const sim::Result r = sim::simulate(sc, *control::make_controller(spec, d.K_quaternion));
+  Series s;
+  for (const sim::Sample& x : r.history)
+    if (x.t_s >= 86400.0) s.t.push_back(x.t_s), s.m.push_back(x.M_applied_Am2.norm());
+  return s;
+}
+
+// The period [s] in [lo, hi] of the sinusoid (with a constant) that fits the series best by
+// least squares, on a grid of 0.01 day; and its fitted amplitude.
+std::pair<double, double> dominant_period(const Series& s, double lo, double hi) {
+  double best_p = 0.0, best_a = -1.0;
+  for (double p = lo; p <= hi; p += 0.01 * 86400.0) {
+    Eigen::MatrixXd A(static_cast<Eigen::Index>(s.t.size()), 3);
+    Eigen::VectorXd y(static_cast<Eigen::Index>(s.t.size()));
+    for (std::size_t k = 0; k < s.t.size(); ++k) {
+      const auto i = static_cast<Eigen::Index>(k);
+      A(i, 0) = 1.0, A(i, 1) = std::cos(2 * M_PI * s.t[k] / p), A(i, 2) = std::sin(2 * M_PI * s.t[k] / p);
+      y(i) = s.m[k];
+    }
+    const Eigen::Vector3d x = A.colPivHouseholderQr().solve(y);
+    const double a = std::hypot(x(1), x(2));
+    if (a > best_a) best_a = a, best_p = p;
+  }
+  return {best_p, best_a};
+}
+
+TEST(ThesisCases, SixDayMomentEnvelopeIsSampling) {
+  // 1. Sampled finely (60 s, within the 10-300 s that resolve the orbit's pattern), the daily
+  //    maximum of |M| is flat: measured 1.1 % peak to peak over days 2-7; bound 3 %. A six-day
+  //    envelope like figure 6.9's would be of order 100 %.
+  const Series fine = moment_series(7.0, 60.0);
+  std::vector<double> daily(6, 0.0);
+  for (std::size_t k = 0; k < fine.t.size(); ++k) {
+    const auto day = static_cast<std::size_t>(fine.t[k] / 86400.0) - 1;
+    if (day < daily.size()) daily[day] = std::max(daily[day], fine.m[k]);
+  }
+  const auto [lo, hi] = std::minmax_element(daily.begin(), daily.end());
+  double mean = 0.0;
+  for (double v : daily) mean += v / static_cast<double>(daily.size());
+  EXPECT_GT(mean, 5e-5);  // the persistent moment exists (1.3e-4 A m^2)
+  EXPECT_LT((*hi - *lo) / mean, 0.03);
+  std::cout << "[ measured ] 6.3.2 LQR, daily max |M| days 2-7: mean " << mean << " A m^2, peak to peak "
+            << 100 * (*hi - *lo) / mean << " %\n";
+
+  // 2. Sampled once every T + 30 s over 25 days: a sinusoid of 5.5-6.5 days dominates the
+  //    samples (the fit over 2-12 days picks it; measured 5.9-6.0 days), with an amplitude of more
+  //    than 25 % of the mean (measured about 60 %).
+  const double T = orbit::period_s(6764.44e3);
+  const Series coarse = moment_series(25.0, T + 30.0);
+  double cmean = 0.0;
+  for (double v : coarse.m) cmean += v / static_cast<double>(coarse.m.size());
+  const auto [p, a] = dominant_period(coarse, 2 * 86400.0, 12 * 86400.0);
+  EXPECT_GT(p / 86400.0, 5.5);
+  EXPECT_LT(p / 86400.0, 6.5);
+  EXPECT_GT(a / cmean, 0.25);
+  std::cout << "[ measured ] |M| sampled every T + 30 s: dominant period " << p / 86400.0 << " days, amplitude "
+            << 100 * a / cmean << " % of the mean\n";
 }
 
 }  // namespace
