@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "magadcs/error.hpp"
 #include "magadcs/io/scenario.hpp"
+#include "magadcs/orbit/elements.hpp"
 #include "magadcs/reproduce/thesis.hpp"
 
 namespace magadcs::cli {
@@ -124,16 +125,25 @@ std::function<int()> add_reproduce_command(CLI::App& app) {
     // figure 6.9: the moment of the gravity-gradient LQR (sec. 6.3.2) over 7 days
     std::vector<reproduce::ReportExtra> extras;
     if (a->cases.empty() && a->orbits == 0.0) {
-      std::cerr << "reproduce: the long-period moment of figure 6.9 (6.3.2 LQR, 7 days)...\n";
+      std::cerr << "reproduce: the long-period moment of figure 6.9 (6.3.2 LQR, 7 days; 25 days sampled once per "
+                   "orbit)...\n";
       const reproduce::ThesisCase& c = reproduce::thesis_case("6.3.2-lqr-gg");
       sim::Scenario sc = reproduce::case_scenario(c, control::Conventions::physical, reproduce::RateReading::w_bo_degps);
-      sc.duration_s = 7 * 86400.0;
-      sc.output_step_s = 120.0;
       control::DesignSpec spec = reproduce::case_spec(c, control::Conventions::physical);
       spec.floquet_check = false;
       const control::Design d = control::design(sc, spec);
+      const auto moment_run = [&](double days, double output_step_s) {
+        sc.duration_s = days * 86400.0;
+        sc.output_step_s = output_step_s;
+        return sim::simulate(sc, *control::make_controller(spec, d.K_quaternion));
+      };
       extras.push_back({"long_moment", "Figure 6.9: moment of the gravity-gradient LQR (sec. 6.3.2) over 7 days",
-                        sim::simulate(sc, *control::make_controller(spec, d.K_quaternion))});
+                        moment_run(7.0, 120.0)});
+      // errata 9: the six-day envelope of figure 6.9 appears when the curve is sampled about
+      // once per orbit (docs/thesis.md)
+      const double T = orbit::period_s(orbit::to_elements(sc.orbit0, sc.mu).a_m, sc.mu);
+      extras.push_back({"long_moment_sampled", "Errata 9: the same, sampled every T + 30 s, days 1-25",
+                        moment_run(25.0, T + 30.0), 86400.0});
     }
     std::cerr << "reproduce: writing the report...\n";
     reproduce::write_report(a->out, runs, "magadcs reproduce: thesis chapter 6", "magadcs reproduce -o " + a->out,

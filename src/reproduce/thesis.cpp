@@ -515,6 +515,7 @@ void write_report(const std::string& dir, const std::vector<CaseRun>& runs, cons
       fs::create_directories(tmp / "cases");
       write_csv(tmp / rel, e.result);
       extra[e.key] = {{"history", rel}, {"title", e.title}, {"summary", summary_of(e.result)}, {"orbit_period_s", nullptr}};
+      if (e.plot_from_s > 0.0) extra[e.key]["from_s"] = e.plot_from_s;
     }
     json doc = {{"title", title},
                 {"generated", when},

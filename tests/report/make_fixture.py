@@ -186,7 +186,7 @@ def main():
     doc = {"title": "magadcs: the thesis end to end (synthetic fixture)", "generated": "2026-01-01T12:00:00Z",
            "magadcs_version": "0.1.0", "command": f"magadcs reproduce -o {a.out}", "orbit_period_s": PERIOD_S,
            "cases": cases,
-           "extra": {"long_moment": {"history": "cases/long/nonlinear.csv",
+           "extra": {"long_moment": {"history": "cases/long/nonlinear.csv", "from_s": 86400.0,
                                      "title": "Magnetic moment over a long period, LQR gravity-gradient stable "
                                               "(figure 6.9)"}}}
     with open(os.path.join(a.out, "cases.json"), "w") as f:

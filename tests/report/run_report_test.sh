@@ -89,6 +89,23 @@ if [ "$mode" = make ] || [ "$mode" = all ]; then
   [ "$(rc)" != 0 ] || fail "CSV without q3_bo: exit 0"
   has err "$csv: the CSV header lacks the column(s) q3_bo"
 
+  # an extra plotted from a time: a non-number, and a time after the last sample
+  copy_fixture; /usr/bin/python3 - "$tmp/bad/cases.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1])); d["extra"]["long_moment"]["from_s"] = "day one"; json.dump(d, open(sys.argv[1], "w"))
+PY
+  run "$py" "$make_report" "$tmp/bad"
+  [ "$(rc)" != 0 ] || fail "extra from_s not a number: exit 0"
+  has err "extra long_moment: 'from_s' must be a finite number"
+  copy_fixture; /usr/bin/python3 - "$tmp/bad/cases.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1])); d["extra"]["long_moment"]["from_s"] = 1e12; json.dump(d, open(sys.argv[1], "w"))
+PY
+  run "$py" "$make_report" "$tmp/bad"
+  [ "$(rc)" != 0 ] || fail "extra from_s after the last sample: exit 0"
+  has err "extra long_moment: no samples after from_s"
+  no_leftovers "$tmp/bad"
+
   # without a browser, check_report skips with 77 after its static checks
   run "$py" "$check_report" "$page" --chromium /nonexistent/chromium
   [ "$(rc)" = 77 ] || fail "no Chromium: exit $(rc), expected 77"

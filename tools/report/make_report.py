@@ -548,6 +548,14 @@ def extra_html(doc, out_dir, plotter, orbit_period_s):
         if not isinstance(item, dict) or not item.get("history"):
             continue
         h = load_history(os.path.join(out_dir, item["history"]))
+        from_s = item.get("from_s")
+        if from_s is not None:  # e.g. after the initial transient
+            if not is_num(from_s):
+                raise InputError(f"extra {key}: 'from_s' must be a finite number")
+            keep = h["t"] >= from_s
+            if not keep.any():
+                raise InputError(f"extra {key}: no samples after from_s = {from_s} s")
+            h = {k: (v[keep] if v is not None else None) for k, v in h.items()}
         title = item.get("title") or key
         parts.append(f'<h2 id="extra-{esc(slug(key))}">{esc(title)}</h2>')
         if h["M"] is None:

@@ -107,6 +107,7 @@ struct ReportExtra {
   std::string key;    // e.g. "long_moment"
   std::string title;
   sim::Result result;
+  double plot_from_s = 0.0;  // plot from this time on (e.g. after the initial transient)
 };
 
 void write_report(const std::string& dir, const std::vector<CaseRun>& runs, const std::string& title,
