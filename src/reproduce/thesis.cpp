@@ -1,6 +1,11 @@
 // The cases of thesis chapter 6 and the runs of `magadcs run` / `magadcs reproduce`.
 #include "magadcs/reproduce/thesis.hpp"
 
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <cerrno>
+
 #include <unistd.h>
 
 #include <chrono>
@@ -416,6 +421,23 @@ void check_output_folder(const std::string& dir) {
   if (ec) throw Error(dir + ": cannot create " + parent.string() + ": " + ec.message());
 }
 
+namespace {
+// Runs argv[0] with the arguments, waits, and returns its exit status (-1 if it could not be
+// started or did not exit normally, e.g. killed by a signal).
+int run_process(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+}  // namespace
+
 void write_report(const std::string& dir, const std::vector<CaseRun>& runs, const std::string& title,
                   const std::string& command, const std::vector<ReportExtra>& extras) {
   namespace fs = std::filesystem;
@@ -528,8 +550,9 @@ void write_report(const std::string& dir, const std::vector<CaseRun>& runs, cons
       f << doc.dump(1) << "\n";
       if (!f) throw Error((tmp / "cases.json").string() + ": write failed");
     }
-    const std::string cmd = "/usr/bin/python3 '" + report_script() + "' '" + tmp.string() + "' --title '" + title + "'";
-    const int rc = std::system(cmd.c_str());
+    // the script by posix_spawn with its arguments as they are (a title or path with quotes or
+    // spaces reaches it unchanged; no shell)
+    const int rc = run_process({"/usr/bin/python3", report_script(), tmp.string(), "--title", title});
     if (rc != 0 || !fs::exists(tmp / "report.html"))
       throw Error("the report script failed (" + report_script() + ", exit status " + std::to_string(rc) + ")");
     // replace DIR in one rename (an existing DIR is moved aside first and removed after)

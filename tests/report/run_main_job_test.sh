@@ -52,6 +52,23 @@ fi
 expect_fail unknown_case "unknown thesis case" "$magadcs" reproduce --case 9.9 -o "$tmp/w/r6"
 expect_fail reproduce_parent_is_file "is not a folder" "$magadcs" reproduce --case 6.2-none-6deg --orbits 0.2 -o "$tmp/afile/r7"
 : >"$tmp/w/r8"; expect_fail output_is_file "is not a folder" "$magadcs" run -o "$tmp/w/r8"; rm "$tmp/w/r8"
+# a scenario name and an output path with quotes, spaces and a command substitution reach the
+# report script unchanged (no shell in between): the report is written, nothing is executed
+mkdir -p "$tmp/q"
+cat >"$tmp/q/quoted.yaml" <<'YAML'
+name: "it's $(touch PWNED) `touch PWNED2`"
+epoch: 1999-07-27T02:51:34.6
+orbit: {elements: {a_km: 6764.44, e: 0.001, i_deg: 51.6}}
+spacecraft: {inertia_kgm2: [1, 1.4, 0.6]}
+attitude: {q_bo: [0, 0, 0, 1]}
+controller: {type: none}
+duration_s: 600
+YAML
+(cd "$tmp/q" && "$magadcs" run quoted.yaml -o "$tmp/q/it's a \$(dir)" >"$tmp/o.txt" 2>"$tmp/e.txt") \
+  || { cat "$tmp/e.txt" >&2; fail "quoted: magadcs run exited non-zero"; }
+[ -f "$tmp/q/it's a \$(dir)/report.html" ] || fail "quoted: no report in the quoted folder"
+grep -q "it&#x27;s \$(touch PWNED)" "$tmp/q/it's a \$(dir)/report.html" || fail "quoted: the title did not reach the report"
+[ ! -e "$tmp/q/PWNED" ] && [ ! -e "$tmp/q/PWNED2" ] || fail "quoted: the scenario name was executed"
 left=$(find "$tmp/w" "$tmp/ro" -mindepth 1)
 [ -z "$left" ] || fail "left behind: $left"
 exit 0
