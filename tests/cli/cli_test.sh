@@ -1,5 +1,6 @@
 #!/bin/sh
-# Command-line tests of `magadcs field`: cli_test.sh MAGADCS CASE [SHARED_DIR]
+# Command-line tests of `magadcs` (field, simulate, coil, analyze, robustness, design, optimize):
+#   cli_test.sh MAGADCS CASE [SHARED_DIR]
 # Each case checks output, standard error and exit status; it prints what failed and exits 1.
 set -u
 bin=$1; case_name=$2; shared=${3:-}
@@ -167,6 +168,20 @@ assert 9 <= d["capture_angle_deg"] < 10 and d["simulations"] == 7 * (2 + 8), d
   run robustness "$tmp/sphere.yaml" --threshold-deg 10 --resolution-deg 1 --min-angle-deg 2 --max-angle-deg 8 --threads 1
   [ "$(rc)" = 0 ] || fail "exit $(rc)"
   has out '^nonlinear capture angle 8 deg (axis 1), 14 simulations' ;;
+design_orbits)
+  # the one-orbit verdict and the five-orbit check: I618-Q2 (physical) is stable over one orbit
+  # (0.675) and grows over five (65.7, docs/thesis.md): a warning; the 6.3.2 LQR holds (0.041)
+  src=$(cd "$(dirname "$0")/../.." && pwd)
+  run design "$src/examples/thesis/6_5_2_i618_q2_lqr.yaml" --json "$tmp/d.json"
+  [ "$(rc)" = 0 ] || fail "exit $(rc)"
+  has out '^spectral radius 0.675[0-9]* -> STABLE'
+  has out '^over 5 orbits: spectral radius 65.[0-9]* .* -> UNSTABLE'
+  has out '^warning: stable over one orbit but not over 5'
+  python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["verdict"] == "stable" and d["verdict_5_orbits"] == "unstable", d["verdict_5_orbits"]' "$tmp/d.json" || fail "JSON verdicts"
+  run design "$src/examples/thesis/6_3_gg_lqr.yaml"
+  [ "$(rc)" = 0 ] || fail "exit $(rc)"
+  has out '^over 5 orbits: spectral radius 0.04[0-9]* .* -> STABLE'
+  if grep -q '^warning' "$tmp/out"; then fail "a warning for a loop that holds"; fi ;;
 optimize_constrained_bad)
   src=$(cd "$(dirname "$0")/../.." && pwd)
   run optimize "$src/examples/thesis/6_3_gg_lqr.yaml" -o "$tmp/opt.yaml" --peak-moment-limit-Am2 -1
