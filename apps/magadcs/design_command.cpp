@@ -19,6 +19,7 @@
 #include "magadcs/control/optimize.hpp"
 #include "magadcs/control/robustness.hpp"
 #include "magadcs/error.hpp"
+#include "magadcs/io/json_matrix.hpp"
 #include "magadcs/io/results.hpp"
 #include "magadcs/io/scenario.hpp"
 
@@ -27,16 +28,7 @@ namespace {
 
 using nlohmann::json;
 
-template <class M>
-json matrix_json(const M& m) {
-  json rows = json::array();
-  for (int i = 0; i < m.rows(); ++i) {
-    json r = json::array();
-    for (int j = 0; j < m.cols(); ++j) r.push_back(m(i, j));
-    rows.push_back(r);
-  }
-  return rows;
-}
+using io::matrix_json;
 
 template <class V>
 json complex_json(const V& v) {

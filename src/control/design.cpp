@@ -187,25 +187,10 @@ sim::Result simulate_linear(const sim::Scenario& sc, const Design& d, LinearKind
     ++k;
   }
 
-  const sim::Sample& last = res.history.back();
-  sum.final_time_s = last.t_s;
-  sum.final_error_rad = last.pointing_error_rad;
-  sum.final_rate_radps = last.w_bo_radps.norm();
+  sim::summarise_history(res);
   auto kinetic = [&](const sim::Sample& s) { return 0.5 * s.w_bi_radps.dot(I.matrix() * s.w_bi_radps); };
   sum.initial_kinetic_energy_J = kinetic(res.history.front());
-  sum.final_kinetic_energy_J = kinetic(last);
-  double sq = 0.0;
-  for (std::size_t i = 0; i < res.history.size(); ++i) {
-    const Eigen::Vector3d mm = res.history[i].M_applied_Am2;
-    sum.peak_moment_Am2 = sum.peak_moment_Am2.cwiseMax(mm.cwiseAbs());
-    sum.peak_moment_norm_Am2 = std::max(sum.peak_moment_norm_Am2, mm.norm());
-    sq += mm.squaredNorm();
-    if (i > 0) {
-      const double dt = res.history[i].t_s - res.history[i - 1].t_s;
-      sum.moment_squared_integral += 0.5 * dt * (mm.squaredNorm() + res.history[i - 1].M_applied_Am2.squaredNorm());
-    }
-  }
-  sum.rms_moment_norm_Am2 = std::sqrt(sq / static_cast<double>(res.history.size()));
+  sum.final_kinetic_energy_J = kinetic(res.history.back());
   sum.rhs_evaluations = rhs;
   sum.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return res;

@@ -19,6 +19,7 @@
 
 #include "magadcs/error.hpp"
 #include "magadcs/field/loaders.hpp"
+#include "magadcs/io/json_matrix.hpp"
 #include "magadcs/io/results.hpp"
 #include "magadcs/orbit/elements.hpp"
 #include "magadcs/version.hpp"
@@ -371,16 +372,6 @@ namespace {
 
 using nlohmann::json;
 
-template <class M>
-json mat_json(const M& m) {
-  json rows = json::array();
-  for (int i = 0; i < m.rows(); ++i) {
-    json r = json::array();
-    for (int j = 0; j < m.cols(); ++j) r.push_back(m(i, j));
-    rows.push_back(r);
-  }
-  return rows;
-}
 
 json summary_of(const sim::Result& r) {
   const sim::Summary& s = r.summary;
@@ -471,7 +462,7 @@ void write_report(const std::string& dir, const std::vector<CaseRun>& runs, cons
       c["orbit_period_s"] = orbit::period_s(orbit::to_elements(r.scenario.orbit0, r.scenario.mu).a_m, r.scenario.mu);
       if (r.design) {
         const control::Design& d = *r.design;
-        c["K"] = mat_json(d.K);
+        c["K"] = io::matrix_json(d.K);
         json mult = json::array(), lti = json::array();
         for (int i = 0; i < 6; ++i) {
           mult.push_back({{"re", d.floquet.multipliers[i].real()},
@@ -484,7 +475,7 @@ void write_report(const std::string& dir, const std::vector<CaseRun>& runs, cons
         c["spectral_radius"] = d.floquet.spectral_radius;
         c["floquet_stable"] = d.floquet.stable;
         if (r.K_printed) {
-          c["K_printed"] = mat_json(*r.K_printed);
+          c["K_printed"] = io::matrix_json(*r.K_printed);
           json rel = json::array();
           for (int i = 0; i < 3; ++i) {
             json row = json::array();
@@ -500,11 +491,11 @@ void write_report(const std::string& dir, const std::vector<CaseRun>& runs, cons
           c["K_rel_diff"] = nullptr;
         }
         std::ofstream dj(tmp / "cases" / s / "design.json");
-        dj << json({{"F", mat_json(d.model.F())},
-                    {"G_bar", mat_json(d.model.G_bar())},
+        dj << json({{"F", io::matrix_json(d.model.F())},
+                    {"G_bar", io::matrix_json(d.model.G_bar())},
                     {"G_bar_error", d.model.G_bar_error()},
-                    {"K", mat_json(d.K)},
-                    {"K_quaternion", mat_json(d.K_quaternion)},
+                    {"K", io::matrix_json(d.K)},
+                    {"K_quaternion", io::matrix_json(d.K_quaternion)},
                     {"riccati_residual_rel", d.care ? json(d.care->residual_rel) : json(nullptr)},
                     {"liouville_rel_error", d.floquet.liouville_rel_error}})
                   .dump(2);

@@ -640,27 +640,33 @@ Result simulate(const Scenario& sc, const control::Controller& controller) {
     }
   }
 
+  summarise_history(res);
+  sum.final_kinetic_energy_J = kinetic(x);
+  sum.rhs_evaluations = plant.rhs_evaluations();
+  sum.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return res;
+}
+
+void summarise_history(Result& res) {
+  if (res.history.empty()) throw Error("simulation summary: the run recorded no samples");
+  Summary& sum = res.summary;
   const Sample& last = res.history.back();
   sum.final_time_s = last.t_s;
   sum.final_error_rad = last.pointing_error_rad;
   sum.final_rate_radps = last.w_bo_radps.norm();
-  sum.final_kinetic_energy_J = kinetic(x);
   double sq = 0.0;
   for (std::size_t i = 0; i < res.history.size(); ++i) {
     const Eigen::Vector3d m = res.history[i].M_applied_Am2;
     sum.peak_moment_Am2 = sum.peak_moment_Am2.cwiseMax(m.cwiseAbs());
     sum.peak_moment_norm_Am2 = std::max(sum.peak_moment_norm_Am2, m.norm());
     sq += m.squaredNorm();
-    if (i > 0) {
+    if (i > 0) {  // trapezoids over the output samples
       const double dt = res.history[i].t_s - res.history[i - 1].t_s;
       sum.moment_squared_integral +=
           0.5 * dt * (m.squaredNorm() + res.history[i - 1].M_applied_Am2.squaredNorm());
     }
   }
   sum.rms_moment_norm_Am2 = std::sqrt(sq / static_cast<double>(res.history.size()));
-  sum.rhs_evaluations = plant.rhs_evaluations();
-  sum.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  return res;
 }
 
 }  // namespace magadcs::sim

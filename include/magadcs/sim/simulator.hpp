@@ -125,4 +125,9 @@ struct Result {
 // (cloned, so the caller's stays untouched).
 Result simulate(const Scenario& sc, const control::Controller& controller);
 
+// The summary's figures that follow from the history alone (final time, error and rate; peak,
+// RMS and integrated square of the applied moment), for any run that records Samples (the
+// nonlinear simulator, the linear simulations of control/design.hpp). Needs a non-empty history.
+void summarise_history(Result& r);
+
 }  // namespace magadcs::sim
