@@ -244,6 +244,9 @@ class Plotter:
             tt, yy = downsample(h["t"], h["M"][:, k])
             line.set_data(tt / div, yy)
         self._rescale(ax)
+        # small moments (1e-4 A m^2) as a scale factor over the axis, not six-digit tick labels
+        # that the fixed margin would clip
+        ax.ticklabel_format(axis="y", style="sci", scilimits=(-2, 3))
         ax.set_xlabel(label, fontsize=8)
         ax.set_ylabel(f"magnetic moment [A m\u00b2] ({name})", fontsize=8)
         ax.legend(handles=self.m_lines, fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), framealpha=0.8)
