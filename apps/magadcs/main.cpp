@@ -26,8 +26,16 @@ int main(int argc, char** argv) try {
   auto run_analyze = magadcs::cli::add_analyze_command(app);
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
+  } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    // a bad command line is bad input like any other: "error: ..." and exit status 2
+    std::cerr << "error: " << e.what() << "\nRun with --help for more information.\n";
+    return 2;
   }
   try {
     if (app.got_subcommand("field")) return run_field();

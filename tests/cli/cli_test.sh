@@ -86,6 +86,14 @@ coil_table_a2)
   [ "$(rc)" = 0 ] || fail "exit $(rc)"
   python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["turns"] == 133 and abs(d["mass_kg"] / 0.200 - 1) < 0.02, d' "$tmp/out" || fail "bad JSON" ;;
 coil_bad)
+  # a value the command line cannot convert, an unknown option, a missing subcommand: CLI11's
+  # own errors, with the "error:" prefix and exit status 2 like every other bad input
+  run coil --moment-Am2 abc
+  [ "$(rc)" = 2 ] || fail "exit $(rc), want 2"; has err '^error: Could not convert: --moment-Am2 = abc'
+  run coil --shape polygon --radius-m 0.1 --no-such-option 1
+  [ "$(rc)" = 2 ] || fail "exit $(rc), want 2"; has err "^error: The following arguments were not expected: .*--no-such-option"
+  run
+  [ "$(rc)" = 2 ] || fail "exit $(rc), want 2"; has err '^error: A subcommand is required'
   run coil --shape polygon --radius-m 0.1 --moment-Am2 0
   [ "$(rc)" = 2 ] || fail "exit $(rc), want 2"; has err '^error: --moment-Am2 0: must be positive'
   run coil --shape polygon --radius-m 0.1 --power-W -1
