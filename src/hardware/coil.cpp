@@ -74,7 +74,10 @@ Wire thesis_wire(int gauge) {
     return w;
   }
   std::string list;
-  for (const auto& r : kTableA1) list += (list.empty() ? "" : ", ") + std::to_string(r.gauge);
+  for (const auto& r : kTableA1) {  // (appended in two steps: GCC 12 warns falsely, -Wstringop-overflow, on a + b)
+    if (!list.empty()) list += ", ";
+    list += std::to_string(r.gauge);
+  }
   throw Error("wire: gauge " + std::to_string(gauge) + " is not in thesis Table A.1 (" + list +
               "); use an AWG wire for other gauges");
 }
