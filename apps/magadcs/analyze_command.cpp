@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_util.hpp"
 #include "commands.hpp"
 #include "magadcs/error.hpp"
 #include "magadcs/field/loaders.hpp"
@@ -19,18 +20,6 @@ namespace magadcs::cli {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
-
-std::string fmt(double x) {
-  std::ostringstream s;
-  s.precision(10);
-  s << x;
-  return s.str();
-}
-
-void require_positive(double x, const std::string& option) {
-  if (!std::isfinite(x)) throw Error(option + " " + fmt(x) + ": must be finite");
-  if (!(x > 0.0)) throw Error(option + " " + fmt(x) + ": must be positive");
-}
 
 struct GgArgs {
   std::vector<double> inertia_kgm2;

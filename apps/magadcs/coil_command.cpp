@@ -7,6 +7,7 @@
 #include <sstream>
 #include <string>
 
+#include "cli_util.hpp"
 #include "commands.hpp"
 #include "magadcs/error.hpp"
 #include "magadcs/hardware/coil.hpp"
@@ -15,18 +16,6 @@ namespace magadcs::cli {
 namespace {
 
 constexpr double kInch_m = 0.0254;  // exact
-
-std::string fmt(double x) {
-  std::ostringstream s;
-  s.precision(10);
-  s << x;
-  return s.str();
-}
-
-void require_positive(double x, const std::string& option) {
-  if (!std::isfinite(x)) throw Error(option + " " + fmt(x) + ": must be finite");
-  if (!(x > 0.0)) throw Error(option + " " + fmt(x) + ": must be positive");
-}
 
 struct CoilArgs {
   double moment_Am2 = 0.9;  // thesis sec. A.4.1

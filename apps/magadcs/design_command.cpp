@@ -13,6 +13,7 @@
 #include <sstream>
 #include <string>
 
+#include "cli_util.hpp"
 #include "commands.hpp"
 #include "magadcs/control/design.hpp"
 #include "magadcs/control/lqr.hpp"
@@ -119,11 +120,6 @@ void print_design(std::ostream& os, const io::LoadedScenario& ls, const control:
      << d.floquet.liouville_rel_error << "\n";
 }
 
-std::string fmt(double x) {
-  std::ostringstream o;
-  o << std::setprecision(10) << x;
-  return o.str();
-}
 
 // Writes text to path through a temporary file and a rename (no half-written file).
 void write_atomically(const std::string& path, const std::string& text) {
