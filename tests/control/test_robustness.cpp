@@ -120,8 +120,11 @@ TEST(Robustness, WellDampedLqrHasAPositiveCaptureAngle) {
   // Asymptotically stable linear periodic loop: 5 deg converges on every axis.
   EXPECT_GE(r.capture_angle_rad, o.min_angle_rad);
   EXPECT_LT(r.capture_angle_rad, std::numbers::pi);  // 3 orbits: not everything settles in time
-  for (const AxisCapture& a : r.axes)
-    if (std::isfinite(a.first_failure_rad)) EXPECT_LE(a.first_failure_rad - a.capture_angle_rad, o.resolution_rad);
+  for (const AxisCapture& a : r.axes) {
+    if (std::isfinite(a.first_failure_rad)) {
+      EXPECT_LE(a.first_failure_rad - a.capture_angle_rad, o.resolution_rad);
+    }
+  }
   double weakest = std::numeric_limits<double>::infinity();
   for (const AxisCapture& a : r.axes) weakest = std::min(weakest, a.capture_angle_rad);
   EXPECT_EQ(r.capture_angle_rad, weakest);
@@ -141,7 +144,9 @@ TEST(Robustness, WellDampedLqrHasAPositiveCaptureAngle) {
     const AxisCapture& a = r.axes[i];
     EXPECT_TRUE(converges_at(a.axis, a.capture_angle_rad)) << "axis " << i;
     EXPECT_TRUE(converges_at(a.axis, 0.5 * a.capture_angle_rad)) << "axis " << i;
-    if (std::isfinite(a.first_failure_rad)) EXPECT_FALSE(converges_at(a.axis, a.first_failure_rad)) << "axis " << i;
+    if (std::isfinite(a.first_failure_rad)) {
+      EXPECT_FALSE(converges_at(a.axis, a.first_failure_rad)) << "axis " << i;
+    }
   }
 }
 
