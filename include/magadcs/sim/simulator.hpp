@@ -87,15 +87,15 @@ struct Sample {
   double t_s = 0.0;
   Quaternion q_bo;
   Quaternion q_bi;
-  Eigen::Vector3d euler123_rad;
-  Eigen::Vector3d w_bo_radps;
-  Eigen::Vector3d w_bi_radps;
-  Eigen::Vector3d B_body_T;
-  Eigen::Vector3d B_orbit_T;
-  Eigen::Vector3d M_cmd_Am2;      // commanded (before limits)
-  Eigen::Vector3d M_applied_Am2;  // after limits, without the residual dipole
-  Eigen::Vector3d torque_gg_Nm;
-  Eigen::Vector3d torque_mag_Nm;
+  Eigen::Vector3d euler123_rad = Eigen::Vector3d::Zero();
+  Eigen::Vector3d w_bo_radps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d w_bi_radps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d B_body_T = Eigen::Vector3d::Zero();
+  Eigen::Vector3d B_orbit_T = Eigen::Vector3d::Zero();
+  Eigen::Vector3d M_cmd_Am2 = Eigen::Vector3d::Zero();      // commanded (before limits)
+  Eigen::Vector3d M_applied_Am2 = Eigen::Vector3d::Zero();  // after limits, without the residual dipole
+  Eigen::Vector3d torque_gg_Nm = Eigen::Vector3d::Zero();
+  Eigen::Vector3d torque_mag_Nm = Eigen::Vector3d::Zero();
   double pointing_error_rad = 0.0;  // rotation angle of q_bo
 };
 
