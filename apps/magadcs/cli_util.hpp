@@ -3,7 +3,6 @@
 #pragma once
 
 #include <cmath>
-#include <sstream>
 #include <string>
 
 #include "magadcs/error.hpp"
@@ -11,12 +10,7 @@
 namespace magadcs::cli {
 
 // x with 10 significant digits, as the messages and tables print numbers.
-inline std::string fmt(double x) {
-  std::ostringstream s;
-  s.precision(10);
-  s << x;
-  return s.str();
-}
+inline std::string fmt(double x) { return format_number(x); }
 
 // Throws Error "OPTION X: must be finite" or "...: must be positive".
 inline void require_positive(double x, const std::string& option) {

@@ -5,6 +5,7 @@
 // tool catches it.
 #pragma once
 
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -14,5 +15,13 @@ class Error : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+// A number as error messages (and the command line's tables) print it: 10 significant digits.
+inline std::string format_number(double x) {
+  std::ostringstream s;
+  s.precision(10);
+  s << x;
+  return s.str();
+}
 
 }  // namespace magadcs

@@ -8,7 +8,6 @@
 #include <exception>
 #include <limits>
 #include <mutex>
-#include <sstream>
 #include <string>
 #include <thread>
 
@@ -19,12 +18,6 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-std::string num(double x) {
-  std::ostringstream s;
-  s.precision(10);
-  s << x;
-  return s.str();
-}
 
 void require(bool ok, const std::string& msg) {
   if (!ok) throw Error("capture_angle: " + msg);
@@ -39,14 +32,14 @@ void check_options(const RobustnessOptions& o) {
   for (std::size_t i = 0; i < o.initial_rates_radps.size(); ++i)
     require(o.initial_rates_radps[i].allFinite(), "initial_rates_radps[" + std::to_string(i) + "]: not finite");
   const auto in_range = [](double a) { return std::isfinite(a) && a > 0.0 && a <= std::numbers::pi; };
-  require(in_range(o.min_angle_rad), "min_angle_rad " + num(o.min_angle_rad) + ": must be in (0, pi]");
-  require(in_range(o.max_angle_rad), "max_angle_rad " + num(o.max_angle_rad) + ": must be in (0, pi]");
-  require(o.min_angle_rad <= o.max_angle_rad, "min_angle_rad " + num(o.min_angle_rad) + ": above max_angle_rad " +
-                                                  num(o.max_angle_rad));
+  require(in_range(o.min_angle_rad), "min_angle_rad " + format_number(o.min_angle_rad) + ": must be in (0, pi]");
+  require(in_range(o.max_angle_rad), "max_angle_rad " + format_number(o.max_angle_rad) + ": must be in (0, pi]");
+  require(o.min_angle_rad <= o.max_angle_rad, "min_angle_rad " + format_number(o.min_angle_rad) + ": above max_angle_rad " +
+                                                  format_number(o.max_angle_rad));
   require(std::isfinite(o.resolution_rad) && o.resolution_rad > 0.0,
-          "resolution_rad " + num(o.resolution_rad) + ": must be positive and finite");
+          "resolution_rad " + format_number(o.resolution_rad) + ": must be positive and finite");
   require(std::isfinite(o.threshold_rad) && o.threshold_rad >= 0.0,
-          "threshold_rad " + num(o.threshold_rad) + ": must be >= 0 and finite");
+          "threshold_rad " + format_number(o.threshold_rad) + ": must be >= 0 and finite");
   require(o.threads >= 1, "threads " + std::to_string(o.threads) + ": must be >= 1");
 }
 
@@ -100,7 +93,7 @@ std::vector<Eigen::Vector3d> default_robustness_axes() {
 bool converged(const sim::Result& r, double threshold_rad) {
   if (r.history.empty()) throw Error("converged: the history is empty (no output samples)");
   if (!std::isfinite(threshold_rad) || threshold_rad <= 0.0)
-    throw Error("converged: threshold_rad " + num(threshold_rad) + ": must be positive and finite");
+    throw Error("converged: threshold_rad " + format_number(threshold_rad) + ": must be positive and finite");
   const double t_end = r.history.back().t_s;
   const double t0 = r.history.front().t_s;
   const double from = t0 + 0.75 * (t_end - t0);

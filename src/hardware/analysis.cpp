@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <vector>
 
 #include "magadcs/error.hpp"
@@ -14,26 +13,20 @@
 namespace magadcs::hardware {
 namespace {
 
-std::string num(double x) {
-  std::ostringstream s;
-  s.precision(10);
-  s << x;
-  return s.str();
-}
 
 void require_finite(double x, const std::string& what) {
-  if (!std::isfinite(x)) throw Error(what + " = " + num(x) + " is not finite");
+  if (!std::isfinite(x)) throw Error(what + " = " + format_number(x) + " is not finite");
 }
 void require_positive(double x, const std::string& what) {
   require_finite(x, what);
-  if (!(x > 0.0)) throw Error(what + " = " + num(x) + " must be positive");
+  if (!(x > 0.0)) throw Error(what + " = " + format_number(x) + " must be positive");
 }
 
 }  // namespace
 
 SlewTime minimum_slew_time(double angle_rad, double inertia_kgm2, double max_moment_Am2, double field_T) {
   require_finite(angle_rad, "slew: angle_rad");
-  if (angle_rad < 0.0) throw Error("slew: angle_rad = " + num(angle_rad) + " must be >= 0 (a magnitude)");
+  if (angle_rad < 0.0) throw Error("slew: angle_rad = " + format_number(angle_rad) + " must be >= 0 (a magnitude)");
   require_positive(inertia_kgm2, "slew: inertia_kgm2");
   require_positive(max_moment_Am2, "slew: max_moment_Am2");
   require_positive(field_T, "slew: field_T");
@@ -65,8 +58,8 @@ GgStability gravity_gradient_stability(const Eigen::Vector3d& I) {
     const int a = (c + 1) % 3;
     const int b = (c + 2) % 3;
     if (I[a] + I[b] < I[c] * (1.0 - 1e-9)) {
-      throw Error(std::string("gravity gradient: ") + names[a] + " + " + names[b] + " = " + num(I[a] + I[b]) +
-                  " is less than " + names[c] + " = " + num(I[c]) +
+      throw Error(std::string("gravity gradient: ") + names[a] + " + " + names[b] + " = " + format_number(I[a] + I[b]) +
+                  " is less than " + names[c] + " = " + format_number(I[c]) +
                   ": the principal moments break the triangle inequality");
     }
   }
@@ -125,7 +118,7 @@ PitchFieldStats pitch_field_over_orbit(const EciField& field, const Epoch& epoch
     const Eigen::Vector3d B_o = orbit::R_oi(s) * B_eci;
     const double Bn = B_o.norm();
     if (!(Bn > 0.0) || !std::isfinite(Bn))
-      throw Error("pitch field: |B| = " + num(Bn) + " T at t = " + num(t) + " s");
+      throw Error("pitch field: |B| = " + format_number(Bn) + " T at t = " + format_number(t) + " s");
     const double b2 = B_o.y();
     const double r = b2 / Bn;
     ratio[static_cast<std::size_t>(k)] = r;

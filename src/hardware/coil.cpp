@@ -5,7 +5,6 @@
 #include <array>
 #include <cmath>
 #include <numbers>
-#include <sstream>
 
 #include "magadcs/error.hpp"
 
@@ -14,16 +13,10 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-std::string num(double x) {
-  std::ostringstream s;
-  s.precision(10);
-  s << x;
-  return s.str();
-}
 
 void require_positive(double x, const std::string& what) {
-  if (!std::isfinite(x)) throw Error("coil: " + what + " = " + num(x) + " is not finite");
-  if (!(x > 0.0)) throw Error("coil: " + what + " = " + num(x) + " must be positive");
+  if (!std::isfinite(x)) throw Error("coil: " + what + " = " + format_number(x) + " is not finite");
+  if (!(x > 0.0)) throw Error("coil: " + what + " = " + format_number(x) + " must be positive");
 }
 
 // Table A.1, "Magnet Wire Characteristics (Adapted from Ref. 14)", thesis p. 115, transcribed
@@ -86,10 +79,10 @@ Wire awg_wire(int gauge, double temperature_K) {
   if (gauge < -3 || gauge > 56)
     throw Error("wire: AWG gauge " + std::to_string(gauge) + " is outside -3 (0000) .. 56 (ASTM B258)");
   if (!std::isfinite(temperature_K) || temperature_K < 200.0 || temperature_K > 450.0)
-    throw Error("wire: temperature_K = " + num(temperature_K) + " is outside 200..450 K");
+    throw Error("wire: temperature_K = " + format_number(temperature_K) + " is outside 200..450 K");
   Wire w;
   w.gauge = gauge;
-  w.name = "AWG " + std::to_string(gauge) + " IACS copper at " + num(temperature_K) + " K";
+  w.name = "AWG " + std::to_string(gauge) + " IACS copper at " + format_number(temperature_K) + " K";
   // ASTM B258: d_n = 0.005 in * 92^((36 - n) / 39), 0.005 in = 0.127 mm exactly.
   w.diameter_m = 0.127e-3 * std::pow(92.0, (36.0 - gauge) / 39.0);
   w.area_m2 = kPi * w.diameter_m * w.diameter_m / 4.0;
@@ -155,7 +148,7 @@ double inradius_m(const CoilShape& s) {
 }
 
 double offset_perimeter_m(const CoilShape& s, double t_m) {
-  if (!std::isfinite(t_m) || t_m < 0.0) throw Error("coil: offset t_m = " + num(t_m) + " must be >= 0");
+  if (!std::isfinite(t_m) || t_m < 0.0) throw Error("coil: offset t_m = " + format_number(t_m) + " must be >= 0");
   const double p = perimeter_m(s);
   switch (s.kind) {
     case ShapeKind::polygon:  // each side moves out by t; each corner adds 2 t tan(pi/n)
@@ -178,17 +171,17 @@ CoilDesign size_coil(double moment_Am2, double power_W, const CoilShape& shape, 
   require_positive(wire.mass_per_length_kgpm, "wire mass_per_length_kgpm");
   require_positive(wire.resistivity_ohm_m, "wire resistivity_ohm_m");
   if (!std::isfinite(options.max_winding_depth_m) || options.max_winding_depth_m < 0.0)
-    throw Error("coil: max_winding_depth_m = " + num(options.max_winding_depth_m) + " must be >= 0");
+    throw Error("coil: max_winding_depth_m = " + format_number(options.max_winding_depth_m) + " must be >= 0");
 
   CoilDesign d;
   d.area_m2 = area_m2(shape);
   d.perimeter_m = perimeter_m(shape);
   if (!(d.area_m2 > 0.0) || !std::isfinite(d.area_m2))
-    throw Error("coil: the shape encloses no area (" + num(d.area_m2) + " m^2)");
+    throw Error("coil: the shape encloses no area (" + format_number(d.area_m2) + " m^2)");
   const double r_in = inradius_m(shape);
   if (!(r_in > wire.diameter_m)) {
-    throw Error("coil: the shape's inradius " + num(r_in) + " m is not larger than the wire diameter " +
-                num(wire.diameter_m) + " m: the coil is too small for the wire");
+    throw Error("coil: the shape's inradius " + format_number(r_in) + " m is not larger than the wire diameter " +
+                format_number(wire.diameter_m) + " m: the coil is too small for the wire");
   }
 
   // eq. A.6: N = 4 M^2 p_c rho / (P A_c^2 pi d_w^2)
@@ -196,9 +189,9 @@ CoilDesign size_coil(double moment_Am2, double power_W, const CoilShape& shape, 
   d.turns_exact = 4.0 * moment_Am2 * moment_Am2 * d.perimeter_m * wire.resistivity_ohm_m /
                   (power_W * d.area_m2 * d.area_m2 * kPi * dw * dw);
   if (!std::isfinite(d.turns_exact) || d.turns_exact > 1e7) {
-    throw Error("coil: eq. A.6 asks for " + num(d.turns_exact) +
-                " turns (more than 1e7): the coil is too small for moment_Am2 = " + num(moment_Am2) +
-                " at power_W = " + num(power_W));
+    throw Error("coil: eq. A.6 asks for " + format_number(d.turns_exact) +
+                " turns (more than 1e7): the coil is too small for moment_Am2 = " + format_number(moment_Am2) +
+                " at power_W = " + format_number(power_W));
   }
   // Whole turns: the next integer, less a relative 1e-12 so that a count that is whole to
   // rounding is not bumped to the next one.
@@ -219,9 +212,9 @@ CoilDesign size_coil(double moment_Am2, double power_W, const CoilShape& shape, 
   const double per_side = std::ceil(std::sqrt(N) * (1.0 - 1e-12));
   d.winding_depth_m = per_side * dw;
   if (options.max_winding_depth_m > 0.0 && d.winding_depth_m > options.max_winding_depth_m) {
-    throw Error("coil: " + std::to_string(d.turns) + " turns of " + num(dw) + " m wire need a winding " +
-                num(d.winding_depth_m) + " m deep; max_winding_depth_m = " +
-                num(options.max_winding_depth_m) + " m: the turns do not fit");
+    throw Error("coil: " + std::to_string(d.turns) + " turns of " + format_number(dw) + " m wire need a winding " +
+                format_number(d.winding_depth_m) + " m deep; max_winding_depth_m = " +
+                format_number(options.max_winding_depth_m) + " m: the turns do not fit");
   }
   d.mean_perimeter_m = offset_perimeter_m(shape, 0.5 * d.winding_depth_m);
   d.mass_mean_perimeter_kg = wire.mass_per_length_kgpm * N * d.mean_perimeter_m;
