@@ -16,10 +16,11 @@ class Error : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// A number as error messages (and the command line's tables) print it: 10 significant digits.
-inline std::string format_number(double x) {
+// A number as error messages (and the command line's tables) print it: 10 significant digits
+// by default; 17 reads back exactly.
+inline std::string format_number(double x, int significant_digits = 10) {
   std::ostringstream s;
-  s.precision(10);
+  s.precision(significant_digits);
   s << x;
   return s.str();
 }

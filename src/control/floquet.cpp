@@ -19,7 +19,6 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
-#include <sstream>
 #include <utility>
 
 #include "magadcs/error.hpp"
@@ -29,12 +28,7 @@ namespace {
 
 namespace ode = boost::numeric::odeint;
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
+std::string num(double v) { return format_number(v, 17); }  // reads back exactly
 
 void check_period(double t0_s, double period_s, int periods, const char* who) {
   if (!std::isfinite(period_s) || period_s <= 0.0)

@@ -10,7 +10,6 @@
 #include <cmath>
 #include <limits>
 #include <nlopt.hpp>
-#include <sstream>
 #include <utility>
 #include <vector>
 
@@ -20,12 +19,7 @@
 namespace magadcs::control {
 namespace {
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
+std::string num(double v) { return format_number(v, 17); }  // reads back exactly
 
 void check_problem(const QProblem& p, const char* who) {
   const std::string w = who;

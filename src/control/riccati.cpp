@@ -80,12 +80,7 @@ constexpr double kRefineAbove = 1e-13;   // one Newton step when the residual is
 constexpr double kSNegativeTol = 1e-8;   // smallest eigenvalue of S >= -this * ||S||_2
 constexpr double kPbhTol = 1e-8;         // PBH rank test: sigma_min relative to ||[A B]||_F
 
-std::string num(double v) {
-  std::ostringstream o;
-  o.precision(4);
-  o << v;
-  return o.str();
-}
+std::string num(double v) { return format_number(v, 4); }
 
 std::string num(std::complex<double> v) {
   std::ostringstream o;

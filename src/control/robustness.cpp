@@ -18,7 +18,6 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-
 void require(bool ok, const std::string& msg) {
   if (!ok) throw Error("capture_angle: " + msg);
 }
