@@ -12,7 +12,6 @@
 #include "commands.hpp"
 #include "magadcs/error.hpp"
 #include "magadcs/io/scenario.hpp"
-#include "magadcs/orbit/elements.hpp"
 #include "magadcs/reproduce/thesis.hpp"
 
 namespace magadcs::cli {
@@ -141,7 +140,7 @@ std::function<int()> add_reproduce_command(CLI::App& app) {
                         moment_run(7.0, 120.0)});
       // errata 9: the six-day envelope of figure 6.9 appears when the curve is sampled about
       // once per orbit (docs/thesis.md)
-      const double T = orbit::period_s(orbit::to_elements(sc.orbit0, sc.mu).a_m, sc.mu);
+      const double T = d.model.period_s();
       extras.push_back({"long_moment_sampled", "Errata 9: the same, sampled every T + 30 s, days 1-25",
                         moment_run(25.0, T + 30.0), 86400.0});
     }

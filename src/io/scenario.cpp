@@ -396,7 +396,7 @@ LoadedScenario parse_scenario(const std::string& text, const std::string& source
   sc.duration_s = root["duration_s"].IsDefined()
                       ? rd.positive(root["duration_s"], "duration_s")
                       : rd.positive(root["duration_orbits"], "duration_orbits") *
-                            orbit::period_s(orbit::to_elements(sc.orbit0).a_m, sc.mu);
+                            orbit::period_s(sc.orbit0, sc.mu);
   if (root["output_step_s"].IsDefined())
     sc.output_step_s = rd.positive(root["output_step_s"], "output_step_s");
   if (root["settling"].IsDefined()) {

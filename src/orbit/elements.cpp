@@ -142,6 +142,8 @@ double period_s(double a_m, double mu) {
   return 2.0 * M_PI / std::sqrt(mu) * std::pow(a_m, 1.5);  // eq. 3.16
 }
 
+double period_s(const State& s, double mu) { return period_s(to_elements(s, mu).a_m, mu); }
+
 double mean_motion_radps(double a_m, double mu) {
   check_mu(mu);
   if (!(a_m > 0.0) || !std::isfinite(a_m))

@@ -314,7 +314,7 @@ void judge(CaseRun& run) {
 }
 
 CaseRun run_common(CaseRun run, const RunOptions& opt) {
-  const double T = orbit::period_s(orbit::to_elements(run.scenario.orbit0, run.scenario.mu).a_m, run.scenario.mu);
+  const double T = orbit::period_s(run.scenario.orbit0, run.scenario.mu);
   if (opt.duration_orbits) run.scenario.duration_s = *opt.duration_orbits * T;
   run.design = control::design(run.scenario, run.spec);
   if (opt.nonlinear) {
@@ -459,7 +459,7 @@ void write_report(const std::string& dir, const std::vector<CaseRun>& runs, cons
         c["Q_diag"] = nullptr;
       }
       c["K_equation"] = r.K_equation;
-      c["orbit_period_s"] = orbit::period_s(orbit::to_elements(r.scenario.orbit0, r.scenario.mu).a_m, r.scenario.mu);
+      c["orbit_period_s"] = orbit::period_s(r.scenario.orbit0, r.scenario.mu);
       if (r.design) {
         const control::Design& d = *r.design;
         c["K"] = io::matrix_json(d.K);

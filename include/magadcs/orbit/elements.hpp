@@ -82,6 +82,8 @@ Elements to_elements(const State& s, double mu = kMuEarth_m3ps2);
 
 // Orbital period T = 2 pi a^(3/2) / sqrt(mu) (eq. 3.16). Throws Error unless a > 0.
 double period_s(double a_m, double mu = kMuEarth_m3ps2);
+// The same for the orbit through a state (its semi-major axis from to_elements).
+double period_s(const State& s, double mu = kMuEarth_m3ps2);
 // Mean motion n = sqrt(mu / a^3), the orbital rate w_c of a circular orbit (eq. 3.44).
 double mean_motion_radps(double a_m, double mu = kMuEarth_m3ps2);
 
