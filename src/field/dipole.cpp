@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "magadcs/error.hpp"
-#include "magadcs/field/geodesy.hpp"
 
 namespace magadcs::field {
 namespace {
@@ -76,9 +75,7 @@ Eigen::Vector3d DipoleField::eci(const Eigen::Vector3d& r_eci, double theta_g) c
   const double R = r_eci.norm();
   if (!std::isfinite(R) || !std::isfinite(theta_g)) throw Error("dipole field: input is not finite");
   if (R < kCoreRadius_m) throw Error("dipole field: radius is inside the Earth's core (3485 km)");
-  const Eigen::Vector3d m = ecef_to_eci(p_.m_hat_ecef, theta_g);  // eq. 2.47-2.48
-  const Eigen::Vector3d rh = r_eci / R;
-  return k_ / (R * R * R) * (3.0 * m.dot(rh) * rh - m);  // eq. 2.49
+  return eci_unchecked(r_eci, 1.0 / R, std::cos(theta_g), std::sin(theta_g));
 }
 
 }  // namespace magadcs::field

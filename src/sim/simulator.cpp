@@ -108,9 +108,7 @@ class Plant {
         gg_(sc.gravity_gradient),
         mu_(sc.mu),
         res_(sc.spacecraft.residual_dipole_Am2),
-        dipole_(sc.field.dipole.has_value()),
-        m_ecef_(dipole_ ? sc.field.dipole->parameters().m_hat_ecef : Eigen::Vector3d::Zero()),
-        k_dipole_(dipole_ ? sc.field.dipole->strength_Tm3() : 0.0) {
+        dipole_(sc.field.dipole.has_value()) {
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) {
         I_[i][j] = sc.spacecraft.inertia.matrix()(i, j);
@@ -280,20 +278,16 @@ class Plant {
       o.woy = -hn * inv_r * inv_r;                                       // eq. 5.15 with the true rate
       o.woz = 0.0;
     }
+    Eigen::Vector3d B;
     if (dipole_) {
-      // eq. 2.49 in ECI with m turned by the Earth rotation angle (eq. 2.47-2.48), and the 1/|r|
-      // of the orbital frame: DipoleField::ecef's operations in the other frame
+      // in ECI with the orbital frame's 1/|r| and the cached Earth angle (eq. 2.47-2.49)
       if (!(r2 >= kCoreRadius2_m2)) throw Error("dipole field: radius is inside the Earth's core (3485 km)");
       turn_earth(t);
-      const double c = trig_c_, s = trig_s_;
-      const double mx = c * m_ecef_.x() - s * m_ecef_.y(), my = s * m_ecef_.x() + c * m_ecef_.y(), mz = m_ecef_.z();
-      const double k = k_dipole_ * inv_r * inv_r * inv_r;
-      const double f = 3.0 * (mx * rx + my * ry + mz * rz) * inv_r * inv_r;
-      o.B[0] = k * (f * rx - mx), o.B[1] = k * (f * ry - my), o.B[2] = k * (f * rz - mz);
+      B = sc_.field.dipole->eci_unchecked(Eigen::Vector3d(rx, ry, rz), inv_r, trig_c_, trig_s_);
     } else {
-      const Eigen::Vector3d B = field_eci(t, Eigen::Vector3d(rx, ry, rz));
-      o.B[0] = B.x(), o.B[1] = B.y(), o.B[2] = B.z();
+      B = field_eci(t, Eigen::Vector3d(rx, ry, rz));
     }
+    o.B[0] = B.x(), o.B[1] = B.y(), o.B[2] = B.z();
     o.B2 = o.B[0] * o.B[0] + o.B[1] * o.B[1] + o.B[2] * o.B[2];  // = |B_b|^2: R_bi is a rotation
   }
 
@@ -438,8 +432,6 @@ class Plant {
   double mu_;
   Eigen::Vector3d res_;          // residual dipole [A m^2]
   bool dipole_;                  // the field is a dipole: B in ECI from m turned with the Earth
-  Eigen::Vector3d m_ecef_;       // its unit axis in ECEF
-  double k_dipole_;              // a^3 H0 [T m^3]
   double I_[3][3]{}, Iinv_[3][3]{};  // inertia [kg m^2] and its inverse
 };
 

@@ -47,12 +47,22 @@ class DipoleField {
                                      double reference_radius_m = 6371.2e3);
 
   [[nodiscard]] const DipoleParameters& parameters() const { return p_; }
-  // a^3 H0 [T m^3]: B(R) = (a^3 H0 / R^3) [3 (m.R^) R^ - m] (eq. 2.46)
-  [[nodiscard]] double strength_Tm3() const { return k_; }
   // Field [T] in ECEF at an ECEF position [m]; throws Error inside the core radius.
   [[nodiscard]] Eigen::Vector3d ecef(const Eigen::Vector3d& r_ecef_m) const;
   // Field [T] in ECI at an ECI position [m], the Earth turned by theta_g (eq. 2.47-2.49).
   [[nodiscard]] Eigen::Vector3d eci(const Eigen::Vector3d& r_eci_m, double theta_g_rad) const;
+  // eci() for a caller that already has 1/|r| and cos, sin of theta_g (the simulator's
+  // right-hand side, which has both from the orbital frame and its cached Earth angle). No
+  // checks: the caller keeps |r| above the core radius and the inputs finite.
+  [[nodiscard]] Eigen::Vector3d eci_unchecked(const Eigen::Vector3d& r_eci_m, double inv_r, double cos_theta_g,
+                                              double sin_theta_g) const {
+    const Eigen::Vector3d& m0 = p_.m_hat_ecef;
+    const Eigen::Vector3d m(cos_theta_g * m0.x() - sin_theta_g * m0.y(), sin_theta_g * m0.x() + cos_theta_g * m0.y(),
+                            m0.z());  // eq. 2.47-2.48
+    const double k = k_ * inv_r * inv_r * inv_r;
+    const double f = 3.0 * m.dot(r_eci_m) * inv_r * inv_r;
+    return k * (f * r_eci_m - m);  // eq. 2.49
+  }
 
  private:
   DipoleField(const DipoleParameters& p, double a) : p_(p), k_(a * a * a * p.H0_T) {}
