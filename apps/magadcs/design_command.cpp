@@ -162,18 +162,19 @@ std::function<int()> add_design_command(CLI::App& app) {
       // 5.1.5): a loop stable over one orbit can still grow over several (docs/thesis.md, I618-Q2:
       // 0.675 over one orbit, 65.7 over five). The radius over five orbits says whether it holds.
       constexpr int kOrbits = 5;
-      control::DesignSpec spec5 = ls.design;
-      spec5.floquet.periods = kOrbits;
-      const control::Design d5 = control::design(ls.scenario, spec5);
-      const double rho5 = d5.floquet.spectral_radius;
+      control::FloquetOptions opt5 = ls.design.floquet;
+      opt5.periods = kOrbits;
+      const control::FloquetResult f5 =
+          control::floquet(d.model.F(), d.model.input_fn(), d.K, d.model.t0_s(), d.model.period_s(), opt5);
+      const double rho5 = f5.spectral_radius;
       std::cout << "over " << kOrbits << " orbits: spectral radius " << rho5 << " (" << std::pow(rho5, 1.0 / kOrbits)
-                << " per orbit) -> " << (d5.floquet.stable ? "STABLE" : "UNSTABLE") << "\n";
-      if (d.floquet.stable && !d5.floquet.stable)
+                << " per orbit) -> " << (f5.stable ? "STABLE" : "UNSTABLE") << "\n";
+      if (d.floquet.stable && !f5.stable)
         std::cout << "warning: stable over one orbit but not over " << kOrbits
                   << ": the field does not repeat with the orbit; check `magadcs floquet --orbits N` and consider "
                      "`orbits: N` for G-bar (docs/control.md)\n";
-      j["floquet_5_orbits"] = floquet_json(d5.floquet);
-      j["verdict_5_orbits"] = d5.floquet.stable ? "stable" : "unstable";
+      j["floquet_5_orbits"] = floquet_json(f5);
+      j["verdict_5_orbits"] = f5.stable ? "stable" : "unstable";
     }
     if (!a->json_out.empty()) write_atomically(a->json_out, j.dump(2) + "\n");
     return 0;
