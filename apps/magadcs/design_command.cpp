@@ -284,7 +284,7 @@ std::function<int()> add_optimize_command(CLI::App& app) {
       sim::Scenario csc = ls.scenario;
       csc.duration_s = a->constraint_orbits * d.model.period_s();
       csc.settling.stop = false;
-      const double to_q = s.form == control::StateForm::quaternion ? 1.0 : 2.0;  // as control::design
+      const double to_q = control::quaternion_gain_factor(s.form);
       const control::MomentLaw law = s.law;
       const double period = s.sample_period_s;
       const control::GainConstraintFn peak = [csc, to_q, law, period](const control::Mat36& K) {

@@ -42,6 +42,12 @@ sim::Scenario apply_thesis_conventions(const sim::Scenario& sc) {
   return out;
 }
 
+double quaternion_gain_factor(StateForm form) {
+  // theta = 2 q and theta-dot = w_bo = 2 q-dot to first order: gains on the Euler state act on
+  // the quaternion state doubled
+  return form == StateForm::quaternion ? 1.0 : 2.0;
+}
+
 Design design(const sim::Scenario& sc, const DesignSpec& spec) {
   require(spec.orbits >= 1, "orbits must be >= 1 (got " + std::to_string(spec.orbits) + ")");
   LinearModelOptions mo;
@@ -49,9 +55,7 @@ Design design(const sim::Scenario& sc, const DesignSpec& spec) {
   mo.law = spec.law;
   mo.orbits = spec.orbits;
   Design d{LinearModel(sc, mo), Mat36::Zero(), Mat36::Zero(), std::nullopt, {}, Mat6::Zero(), {}};
-  // theta = 2 q and theta-dot = w_bo = 2 q-dot to first order: gains on the Euler state act on
-  // the quaternion state doubled.
-  const double to_q = spec.form == StateForm::quaternion ? 1.0 : 2.0;
+  const double to_q = quaternion_gain_factor(spec.form);
   switch (spec.kind) {
     case LawKind::none:
       break;
@@ -61,8 +65,8 @@ Design design(const sim::Scenario& sc, const DesignSpec& spec) {
       // [q; q-dot] it is 2 [Kp Kd].
       Mat36 K;
       K << spec.Kp, spec.Kd;
-      d.K = (spec.form == StateForm::quaternion ? 2.0 : 1.0) * K;
       d.K_quaternion = 2.0 * K;
+      d.K = d.K_quaternion / to_q;
       break;
     }
     case LawKind::lqr: {

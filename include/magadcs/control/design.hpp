@@ -61,6 +61,11 @@ sim::Scenario apply_thesis_conventions(const sim::Scenario& sc);
 // orbits >= 1) and designs. Q and R are also checked by solve_care.
 Design design(const sim::Scenario& sc, const DesignSpec& spec);
 
+// The factor from a gain on the model's state to one on [q; q-dot] (Design::K_quaternion = it x
+// Design::K): 1 for the quaternion form, 2 for the Euler form, since theta = 2 q and
+// theta-dot = 2 q-dot to first order.
+double quaternion_gain_factor(StateForm form);
+
 // The nonlinear-loop controller of a design: none, P-D (PdController with the spec's gains) or
 // LQR (LqrController with the gain on the quaternion state, Design::K_quaternion).
 std::unique_ptr<Controller> make_controller(const DesignSpec& spec, const Mat36& K_quaternion);
