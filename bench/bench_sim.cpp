@@ -84,6 +84,17 @@ void BM_magadcs_rk4_1s_dipole(benchmark::State& state) {
 }
 BENCHMARK(BM_magadcs_rk4_1s_dipole)->Unit(benchmark::kMillisecond);
 
+// The same with the orbit in closed form (sim::OrbitPropagation::kepler), the peers' own orbit
+// model (u = wc t): magadcs above integrates r, v with the attitude, the peers do not.
+void BM_magadcs_rk4_1s_dipole_kepler(benchmark::State& state) {
+  sim::Scenario sc = peer_problem(86400.0);
+  sc.orbit_propagation = sim::OrbitPropagation::kepler;
+  sc.integrator.method = sim::Integrator::rk4;
+  sc.integrator.step_s = 1.0;
+  run_magadcs(state, sc);
+}
+BENCHMARK(BM_magadcs_rk4_1s_dipole_kepler)->Unit(benchmark::kMillisecond);
+
 void BM_magadcs_dopri5_1e8_dipole(benchmark::State& state) {
   sim::Scenario sc = peer_problem(86400.0);
   sc.integrator.method = sim::Integrator::dopri5;
@@ -108,6 +119,21 @@ void BM_magadcs_rk4_1s_igrf10_hokiesat(benchmark::State& state) {
   run_magadcs(state, sc);
 }
 BENCHMARK(BM_magadcs_rk4_1s_igrf10_hokiesat)->Unit(benchmark::kMillisecond);
+
+void BM_magadcs_rk4_1s_igrf10_hokiesat_kepler(benchmark::State& state) {
+  sim::Scenario sc = peer_problem(86400.0);
+  sc.epoch = Epoch::parse("1999-07-27T02:51:34.6");
+  sc.orbit0 = orbit::to_state({6764.44e3, 9.877e-4, 51.6 * kDeg, 356.9 * kDeg, 143.5 * kDeg, 216.6 * kDeg});
+  sc.mu = orbit::kMuEarth_m3ps2;
+  sc.orbit_propagation = sim::OrbitPropagation::kepler;
+  sc.field = {};
+  sc.field.model = std::make_shared<field::FieldModel>(field::builtin_model("thesis-b1"));
+  sc.field.options.degree = 10;
+  sc.integrator.method = sim::Integrator::rk4;
+  sc.integrator.step_s = 1.0;
+  run_magadcs(state, sc);
+}
+BENCHMARK(BM_magadcs_rk4_1s_igrf10_hokiesat_kepler)->Unit(benchmark::kMillisecond);
 
 // Runs a peer once and reads the median wall time it prints for `label`.
 double run_peer(const std::string& cmd, const std::string& label) {

@@ -259,8 +259,15 @@ LoadedScenario parse_scenario(const std::string& text, const std::string& source
   // orbit
   {
     const YAML::Node o = rd.required(root, "", "orbit");
-    rd.keys(o, "orbit", {"elements", "state", "j2"});
+    rd.keys(o, "orbit", {"elements", "state", "j2", "propagation"});
     if (o["j2"].IsDefined()) sc.j2 = rd.boolean(o["j2"], "orbit.j2");
+    if (o["propagation"].IsDefined()) {
+      sc.orbit_propagation = rd.choice(o["propagation"], "orbit.propagation", {"numerical", "kepler"}) == "kepler"
+                                 ? sim::OrbitPropagation::kepler
+                                 : sim::OrbitPropagation::numerical;
+      if (sc.orbit_propagation == sim::OrbitPropagation::kepler && sc.j2)
+        rd.fail(o["propagation"], "orbit.propagation", "kepler is two-body motion and cannot include J2 (orbit.j2)");
+    }
     if (o["elements"].IsDefined() == o["state"].IsDefined())
       rd.fail(o, "orbit", "give either elements or state");
     try {

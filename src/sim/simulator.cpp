@@ -14,9 +14,11 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "magadcs/control/pd.hpp"
 #include "magadcs/error.hpp"
+#include "magadcs/orbit/kepler.hpp"
 #include "magadcs/orbit/orbital_frame.hpp"
 #include "magadcs/orbit/propagator.hpp"
 
@@ -86,6 +88,153 @@ using M3 = std::array<std::array<double, 3>, 3>;  // a 3x3 matrix as plain scala
   return q4 < 0.0 ? Quaternion(-q1, -q2, -q3, -q4) : Quaternion(q1, q2, q3, q4);
 }
 
+// Two-body motion in closed form (sec. 3.1.1) at the simulator's stage times, with the orbital
+// frame (sec. 3.2.1) as a quaternion. The elements come from the initial state: h = r x v, the
+// eccentricity vector e = v x h / mu - r/|r|, a from the energy; perifocal axes P (to perigee),
+// Q = W x P, W = h/|h|. At time t:
+//   M = M0 + n t (eq. 3.16),  E - e sin E = M (Newton's method from the last call's E, a half
+//   step away in RK4: one or two iterations; orbit::solve_kepler when it does not converge),
+//   r = a (1 - e cos E),  r^ = cos nu P + sin nu Q,  v = sqrt(mu/p) (-sin nu P + (e + cos nu) Q),
+//   nu/2 from E/2: (cos nu/2, sin nu/2) = (sqrt(1-e) cos E/2, sqrt(1+e) sin E/2) / sqrt(1 - e cos E)
+//   (tan nu/2 = sqrt((1+e)/(1-e)) tan E/2).
+// The orbital frame turns by nu about W, its own -o2 axis: R_oi(nu) = R(q_nu) R_oi(0) with
+// q_nu = (0, -sin nu/2, 0, cos nu/2) (eq. 3.24) and R_oi(0) the rows Q, -W, -P; so
+// q_oi = q_nu q_oi(0), a product in place of Shepperd's method on R_oi. An orbit with e below
+// 1e-12 is taken as circular (E = M, perigee at the initial position: a shift below 1e-12 a),
+// and the half angle M/2 is turned from call to call by RK4's half step as turn_earth() does.
+class KeplerTrack {
+ public:
+  struct Point {
+    double r[3], v[3];  // ECI [m, m/s]
+    double rhat[3];     // r / |r|
+    double inv_r;       // 1 / |r| [1/m]
+    double q_oi[4];     // R(q_oi) = R_oi
+  };
+
+  KeplerTrack(const orbit::State& s0, double mu, double half_step_s) : mu_(mu), half_step_s_(half_step_s) {
+    const Eigen::Vector3d r0 = s0.r_eci_m, v0 = s0.v_eci_mps;
+    const Eigen::Vector3d h = r0.cross(v0);
+    const double r0n = r0.norm();
+    W_ = h.normalized();
+    const Eigen::Vector3d ev = v0.cross(h) / mu - r0 / r0n;
+    e_ = ev.norm();
+    a_ = 1.0 / (2.0 / r0n - v0.squaredNorm() / mu);
+    if (!(a_ > 0.0 && e_ < 1.0 && std::isfinite(a_))) throw Error("kepler orbit: the initial state is not a bound orbit");
+    const double p = h.squaredNorm() / mu;
+    if (e_ < 1e-12) {
+      e_ = 0.0;
+      P_ = r0 / r0n;
+      M0_ = 0.0;
+    } else {
+      P_ = ev / e_;
+      const Eigen::Vector3d Qt = W_.cross(P_);
+      const double nu0 = std::atan2(r0.dot(Qt), r0.dot(P_));
+      const double E0 = orbit::eccentric_from_true(nu0, e_);
+      M0_ = E0 - e_ * std::sin(E0);
+    }
+    Q_ = W_.cross(P_);
+    n_ = std::sqrt(mu / (a_ * a_ * a_));
+    s1me_ = std::sqrt(1.0 - e_);
+    s1pe_ = std::sqrt(1.0 + e_);
+    vfac_ = std::sqrt(mu / p);
+    hn_ = h.norm();
+    Eigen::Matrix3d R0;
+    R0.row(0) = Q_;
+    R0.row(1) = -W_;
+    R0.row(2) = -P_;
+    q0_ = Quaternion::from_matrix(R0);
+    half_c_ = std::cos(0.5 * n_ * half_step_s_);  // M/2 turns by n h/4 in RK4's half step h/2
+    half_s_ = std::sin(0.5 * n_ * half_step_s_);
+  }
+
+  [[nodiscard]] double mu() const { return mu_; }
+  [[nodiscard]] double h_m2ps() const { return hn_; }       // |r x v|
+  [[nodiscard]] const Eigen::Vector3d& normal() const { return W_; }
+
+  // The orbit at t [s after the epoch].
+  const Point& at(double t) {
+    if (t == t_) return pt_;
+    double s, c;  // sin E/2, cos E/2
+    const double M = M0_ + n_ * t;
+    if (e_ == 0.0) {
+      if (t - t_ == half_step_s_ && chain_ < 8) {
+        const double cn = c_ * half_c_ - s_ * half_s_;
+        s = s_ * half_c_ + c_ * half_s_;
+        c = cn;
+        ++chain_;
+      } else {
+        s = std::sin(0.5 * M), c = std::cos(0.5 * M);
+        chain_ = 0;
+      }
+      E_ = M;
+    } else {
+      solve(M, s, c);
+    }
+    s_ = s, c_ = c, t_ = t;
+    const double cosE = 1.0 - 2.0 * s * s;
+    double cn2 = c, sn2 = s, inv_rho = 1.0;
+    if (e_ != 0.0) {
+      const double rho = 1.0 - e_ * cosE;  // r / a
+      const double k2 = 1.0 / rho;
+      const double k = std::sqrt(k2);
+      inv_rho = k2;
+      cn2 = s1me_ * c * k, sn2 = s1pe_ * s * k;
+    }
+    const double cosnu = cn2 * cn2 - sn2 * sn2, sinnu = 2.0 * sn2 * cn2;
+    const double r = a_ / inv_rho;
+    pt_.inv_r = inv_rho / a_;
+    for (int i = 0; i < 3; ++i) {
+      pt_.rhat[i] = cosnu * P_[i] + sinnu * Q_[i];
+      pt_.r[i] = r * pt_.rhat[i];
+      pt_.v[i] = vfac_ * (-sinnu * P_[i] + (e_ + cosnu) * Q_[i]);
+    }
+    // q_oi = q_nu q_oi(0), q_nu = (0, -sin nu/2, 0, cos nu/2): the product of eq. 3.24's algebra
+    const Eigen::Vector4d& b = q0_.coeffs();
+    const double a2 = -sn2, a4 = cn2;
+    pt_.q_oi[0] = a4 * b[0] - (a2 * b[2]);
+    pt_.q_oi[1] = a4 * b[1] + b[3] * a2;
+    pt_.q_oi[2] = a4 * b[2] + a2 * b[0];
+    pt_.q_oi[3] = a4 * b[3] - a2 * b[1];
+    return pt_;
+  }
+
+ private:
+  // Kepler's equation at M for e > 0: E_ and the half-angle sine and cosine of E.
+  void solve(double M, double& s, double& c) {
+    double E = std::isfinite(M_prev_) ? E_ + (M - M_prev_) / (1.0 - e_ * cosE_prev_) : orbit::solve_kepler(M, e_);
+    bool done = false;
+    for (int it = 0; it < 6 && !done; ++it) {
+      s = std::sin(0.5 * E), c = std::cos(0.5 * E);
+      const double d = (E - e_ * 2.0 * s * c - M) / (1.0 - e_ * (1.0 - 2.0 * s * s));
+      E -= d;
+      // turn the half angles by -d/2 (|d| < 1e-9 on exit: the second-order terms are below 1e-19)
+      const double sn = s - 0.5 * d * c;
+      c += 0.5 * d * s;
+      s = sn;
+      done = std::abs(d) < 1e-9;  // Newton's error after the step: ~ e d^2 / (2 (1 - e)), rounding
+    }
+    if (!done) {
+      E = orbit::solve_kepler(M, e_);
+      s = std::sin(0.5 * E), c = std::cos(0.5 * E);
+    }
+    E_ = E;
+    M_prev_ = M;
+    cosE_prev_ = 1.0 - 2.0 * s * s;
+  }
+
+  double mu_, half_step_s_;
+  double a_ = 0.0, e_ = 0.0, n_ = 0.0, M0_ = 0.0, s1me_ = 1.0, s1pe_ = 1.0, vfac_ = 0.0, hn_ = 0.0;
+  Eigen::Vector3d P_, Q_, W_;
+  Quaternion q0_;
+  double half_c_ = 1.0, half_s_ = 0.0;
+  // the last call
+  double t_ = std::numeric_limits<double>::quiet_NaN();
+  double s_ = 0.0, c_ = 1.0, E_ = 0.0;
+  double M_prev_ = std::numeric_limits<double>::quiet_NaN(), cosE_prev_ = 1.0;
+  int chain_ = 0;
+  Point pt_{};
+};
+
 class Plant {
  public:
   Plant(const Scenario& sc, control::Controller& ctrl, double theta0, double year0)
@@ -109,6 +258,7 @@ class Plant {
         mu_(sc.mu),
         res_(sc.spacecraft.residual_dipole_Am2),
         dipole_(sc.field.dipole.has_value()) {
+    if (sc.orbit_propagation == OrbitPropagation::kepler) kepler_.emplace(sc.orbit0, sc.mu, half_step_s_);
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) {
         I_[i][j] = sc.spacecraft.inertia.matrix()(i, j);
@@ -156,7 +306,8 @@ class Plant {
       // what a magnetometer fixed in the body sees: R_bi dB_i/dt - w_bi x B_b, with dB_i/dt
       // along the orbit by a central difference over +-0.5 s
       const double h = 0.5;
-      const Eigen::Vector3d r = r_of(x), v = v_of(x);
+      Eigen::Vector3d r, v;
+      orbit_rv(t, x, r, v);
       const Eigen::Vector3d dBi = (field_eci(t + h, r + h * v) - field_eci(t - h, r - h * v)) / (2 * h);
       m.dBdt_body_Tps = e.R_bi * dBi - e.w_bi.cross(e.B_b);
     }
@@ -169,7 +320,8 @@ class Plant {
   void evaluate(double t, const X& x, Eval& e) {
     ++rhs_;
     e.q_bi = q_of(x);
-    const Eigen::Vector3d r = r_of(x), v = v_of(x);
+    Eigen::Vector3d r, v;
+    orbit_rv(t, x, r, v);
     const Eigen::Vector3d h = r.cross(v);
     const double r2 = r.squaredNorm();
     const double inv_r = 1.0 / std::sqrt(r2);
@@ -218,9 +370,26 @@ class Plant {
     for (int i = 0; i < 4; ++i) dx[static_cast<std::size_t>(i)] = qd[i];
     for (int i = 0; i < 3; ++i) {
       dx[static_cast<std::size_t>(4 + i)] = wd[i];
-      dx[static_cast<std::size_t>(7 + i)] = x[static_cast<std::size_t>(10 + i)];
-      dx[static_cast<std::size_t>(10 + i)] = e.a_grav[i];
+      dx[static_cast<std::size_t>(7 + i)] = kepler_ ? 0.0 : x[static_cast<std::size_t>(10 + i)];
+      dx[static_cast<std::size_t>(10 + i)] = kepler_ ? 0.0 : e.a_grav[i];
     }
+  }
+
+  // r, v at (t, x): the state's, or the closed-form orbit's (OrbitPropagation::kepler, whose
+  // r, v components of the state are held still by the integrator and set by sync_orbit()).
+  void orbit_rv(double t, const X& x, Eigen::Vector3d& r, Eigen::Vector3d& v) {
+    if (kepler_) {
+      const KeplerTrack::Point& p = kepler_->at(t);
+      r = {p.r[0], p.r[1], p.r[2]}, v = {p.v[0], p.v[1], p.v[2]};
+    } else {
+      r = r_of(x), v = v_of(x);
+    }
+  }
+  // After a step to t: the state's r, v from the closed-form orbit (nothing to do otherwise).
+  void sync_orbit(X& x, double t) {
+    if (!kepler_) return;
+    const KeplerTrack::Point& p = kepler_->at(t);
+    for (int i = 0; i < 3; ++i) x[7 + i] = p.r[i], x[10 + i] = p.v[i];
   }
 
   // The right-hand side alone, fused, for everything but a continuous controller that asks
@@ -231,6 +400,12 @@ class Plant {
   // fixed-step RK4 calls stage by stage (rk4_step_fused).
   [[gnu::always_inline]] void rhs_fast(double t, const X& x, X& dx) {
     OrbitStage o;
+    if (kepler_) {
+      kepler_stage(t, o);
+      attitude_rhs(o, t, &x[0], &dx[0]);
+      for (int i = 7; i < 13; ++i) dx[i] = 0.0;
+      return;
+    }
     orbit_stage(t, &x[7], o);
     attitude_rhs(o, t, &x[0], &dx[0]);
     dx[7] = x[10], dx[8] = x[11], dx[9] = x[12];
@@ -289,6 +464,32 @@ class Plant {
     }
     o.B[0] = B.x(), o.B[1] = B.y(), o.B[2] = B.z();
     o.B2 = o.B[0] * o.B[0] + o.B[1] * o.B[1] + o.B[2] * o.B[2];  // = |B_b|^2: R_bi is a rotation
+  }
+
+  // The orbit's half from the closed-form orbit at t (OrbitPropagation::kepler): the frame's
+  // quaternion and |r| come from the track, with no square root of r or h and no Shepperd.
+  [[gnu::always_inline]] void kepler_stage(double t, OrbitStage& o) {
+    const KeplerTrack::Point& p = kepler_->at(t);
+    for (int i = 0; i < 4; ++i) o.q_oi[i] = p.q_oi[i];
+    const Eigen::Vector3d& W = kepler_->normal();
+    for (int i = 0; i < 3; ++i) o.o2[i] = -W[i], o.o3[i] = -p.rhat[i];
+    const double inv_r = p.inv_r;
+    o.mu_r3 = mu_ * inv_r * inv_r * inv_r;
+    for (int i = 0; i < 3; ++i) o.a[i] = -o.mu_r3 * p.r[i];  // eq. 3.12
+    o.woy = -kepler_->h_m2ps() * inv_r * inv_r;               // eq. 5.15 with the true rate
+    o.woz = 0.0;
+    const Eigen::Vector3d r(p.r[0], p.r[1], p.r[2]);
+    Eigen::Vector3d B;
+    if (dipole_) {
+      if (!(inv_r * inv_r * kCoreRadius2_m2 <= 1.0))
+        throw Error("dipole field: radius is inside the Earth's core (3485 km)");
+      turn_earth(t);
+      B = sc_.field.dipole->eci_unchecked(r, inv_r, trig_c_, trig_s_);
+    } else {
+      B = field_eci(t, r);
+    }
+    o.B[0] = B.x(), o.B[1] = B.y(), o.B[2] = B.z();
+    o.B2 = B.squaredNorm();
   }
 
   // The attitude's half: qw = q_bi (4), w_bi (3) -> their rates (eq. 3.42, 3.34).
@@ -399,6 +600,30 @@ class Plant {
     for (int i = 0; i < 6; ++i) x[7 + i] = xo1[i];
   }
 
+  // The same step on the closed-form orbit: its stages fall at t, t + dt/2 (twice) and t + dt,
+  // so the orbit's half is evaluated twice per step (the stage at t is the last step's end).
+  void rk4_step_fused_kepler(X& x, double t, double dt) {
+    const double dt2 = dt / 2, dt3 = dt / 3, dt6 = dt / 6;
+    if (!(t == end_t_)) kepler_stage(t, end_);
+    const OrbitStage s0 = end_;
+    OrbitStage sh;
+    kepler_stage(t + dt2, sh);
+    end_t_ = t + dt;
+    kepler_stage(end_t_, end_);
+    std::array<double, 7> xa{}, k1{}, k2{}, k3{}, k4{}, xt{};
+    for (int i = 0; i < 7; ++i) xa[i] = x[i];
+    attitude_rhs(s0, t, xa.data(), k1.data());
+    for (int i = 0; i < 7; ++i) xt[i] = xa[i] + dt2 * k1[i];
+    attitude_rhs(sh, t + dt2, xt.data(), k2.data());
+    for (int i = 0; i < 7; ++i) xt[i] = xa[i] + dt2 * k2[i];
+    attitude_rhs(sh, t + dt2, xt.data(), k3.data());
+    for (int i = 0; i < 7; ++i) xt[i] = xa[i] + dt * k3[i];
+    attitude_rhs(end_, end_t_, xt.data(), k4.data());
+    for (int i = 0; i < 7; ++i) x[i] = xa[i] + dt6 * k1[i] + dt3 * k2[i] + dt3 * k3[i] + dt6 * k4[i];
+    const KeplerTrack::Point& p = kepler_->at(end_t_);
+    for (int i = 0; i < 3; ++i) x[7 + i] = p.r[i], x[10 + i] = p.v[i];
+  }
+
   void sample(double t, const X& x) {
     Eval e;
     evaluate(t, x, e);
@@ -406,6 +631,7 @@ class Plant {
   }
   [[nodiscard]] bool continuous() const { return continuous_; }
   [[nodiscard]] bool fused() const { return fast_; }
+  [[nodiscard]] bool kepler() const { return kepler_.has_value(); }
   [[nodiscard]] long rhs_evaluations() const { return rhs_; }
 
  private:
@@ -433,6 +659,9 @@ class Plant {
   Eigen::Vector3d res_;          // residual dipole [A m^2]
   bool dipole_;                  // the field is a dipole: B in ECI from m turned with the Earth
   double I_[3][3]{}, Iinv_[3][3]{};  // inertia [kg m^2] and its inverse
+  std::optional<KeplerTrack> kepler_;  // the closed-form orbit (OrbitPropagation::kepler)
+  OrbitStage end_{};                   // its stage at the end of the last fused RK4 step
+  double end_t_ = std::numeric_limits<double>::quiet_NaN();
 };
 
 void normalise(X& x) {
@@ -481,6 +710,8 @@ void validate(const Scenario& sc) {
   (void)sc.q_bo0.normalized();  // throws for a zero or non-finite quaternion
   require(sc.mu > 0.0 && std::isfinite(sc.mu), "gravitational parameter must be positive");
   orbit::validate(sc.orbit0);
+  require(!(sc.orbit_propagation == OrbitPropagation::kepler && sc.j2),
+          "orbit propagation kepler is two-body motion and cannot include J2 (use numerical)");
   // a bound orbit whose perigee clears the Earth (e < 1, a (1 - e) above the equatorial radius)
   orbit::validate(orbit::to_elements(sc.orbit0, sc.mu));
 }
@@ -583,11 +814,12 @@ Result simulate(const Scenario& sc, const control::Controller& controller) {
       if (sc.integrator.method == Integrator::rk4) {
         const double h = std::min(sc.integrator.step_s, room);
         if (plant.fused()) {
-          plant.rk4_step_fused(x, t, h);
+          plant.kepler() ? plant.rk4_step_fused_kepler(x, t, h) : plant.rk4_step_fused(x, t, h);
         } else {
           rk4_step(plant, x, t, h);
         }
         t = (h == room) ? t_stop : t + h;
+        if (!plant.fused()) plant.sync_orbit(x, t);
         normalise(x);
         ++sum.steps;
         continue;
@@ -599,6 +831,7 @@ Result simulate(const Scenario& sc, const control::Controller& controller) {
                                           : rkf.try_step(std::ref(plant), x, t, dt);
       if (r == ode::success) {
         if (limited) t = t_stop;
+        plant.sync_orbit(x, t);
         normalise(x);
         dopri.reset();  // the state was changed after the step: no first-same-as-last reuse
         ++sum.steps;

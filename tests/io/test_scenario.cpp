@@ -125,6 +125,15 @@ TEST(Scenario, LqrControllerErrors) {
 }
 
 // The physical checks of the API, reached through the file, each naming its key.
+TEST(Scenario, OrbitPropagation) {
+  const std::string el = "  elements: {a_km: 6764.44, e: 0.001, i_deg: 51.6}";
+  EXPECT_EQ(parse_scenario(kGood, "s.yaml").scenario.orbit_propagation, sim::OrbitPropagation::numerical);
+  EXPECT_EQ(parse_scenario(edit(el, el + "\n  propagation: kepler"), "s.yaml").scenario.orbit_propagation,
+            sim::OrbitPropagation::kepler);
+  expect_error(edit(el, el + "\n  propagation: analytic"), 7, "orbit.propagation", "not one of");
+  expect_error(edit(el, el + "\n  propagation: kepler\n  j2: true"), 7, "orbit.propagation", "J2");
+}
+
 TEST(Scenario, OutOfRangeValues) {
   expect_error(edit("e: 0.001", "e: 1.2"), 6, "orbit.elements", "e");
   expect_error(edit("a_km: 6764.44", "a_km: 6000"), 6, "orbit.elements", "perigee");

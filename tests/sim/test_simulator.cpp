@@ -154,8 +154,12 @@ TEST(Simulator, FusedRightHandSideMatchesThePlainOne) {
   Eigen::Matrix3d Kp, Kd;
   Kp << 0.5, 0.1, 0.0, -0.1, 0.6, 0.05, 0.0, 0.02, 0.4;
   Kd = 40.0 * Kp;
-  for (Integrator m : {Integrator::rk4}) {
+  // the integrated orbit with J2, and the closed-form one (two-body: no J2)
+  for (OrbitPropagation prop : {OrbitPropagation::numerical, OrbitPropagation::kepler}) {
     for (control::MomentLaw law : {control::MomentLaw::mapping, control::MomentLaw::projection}) {
+      const Integrator m = Integrator::rk4;
+      sc.orbit_propagation = prop;
+      sc.j2 = prop == OrbitPropagation::numerical;
       sc.integrator.method = m;
       sc.integrator.step_s = 1.0;
       const double bound_q = 1e-12, bound_w = 1e-12;
@@ -169,10 +173,10 @@ TEST(Simulator, FusedRightHandSideMatchesThePlainOne) {
       const double dq = (a.q_bi.coeffs() - b.q_bi.coeffs()).norm();
       const double dw = (a.w_bi_radps - b.w_bi_radps).norm();
       const double dr = (fused.history.back().M_applied_Am2 - plain.history.back().M_applied_Am2).norm();
-      EXPECT_LT(dq, bound_q) << "integrator " << static_cast<int>(m) << " law " << static_cast<int>(law);
-      EXPECT_LT(dw, bound_w) << "integrator " << static_cast<int>(m) << " law " << static_cast<int>(law);
+      EXPECT_LT(dq, bound_q) << "orbit " << static_cast<int>(prop) << " law " << static_cast<int>(law);
+      EXPECT_LT(dw, bound_w) << "orbit " << static_cast<int>(prop) << " law " << static_cast<int>(law);
       EXPECT_GT(a.pointing_error_rad, 1e-3);  // a run that moved: the comparison is not trivial
-      std::cout << "[ measured ] fused vs plain right-hand side, integrator " << static_cast<int>(m) << ", law "
+      std::cout << "[ measured ] fused vs plain right-hand side, orbit " << static_cast<int>(prop) << ", law "
                 << static_cast<int>(law) << ": |dq| " << dq << ", |dw| " << dw << " rad/s, |dM| " << dr
                 << " A m^2\n";
     }
@@ -237,20 +241,100 @@ Scenario peer_problem() {
 // change an RK4 trajectory since dq/dt is linear in q): 1e-8 in q and in w (rad/s), the issue's
 // bound, which shows that it is the same computation.
 TEST(Simulator, PeerProblemMatchesScipyRk4) {
-  const Scenario sc = peer_problem();
   const control::PdController pd(Eigen::Matrix3d::Identity() * 1e-4, Eigen::Matrix3d::Identity() * 5e-3,
                                  control::MomentLaw::mapping);
-  const Result r = simulate(sc, pd);
   const Eigen::Vector4d peer_q(-0.750968115688, 0.198147174161, 0.407812035537, -0.480076983603);
   const Eigen::Vector3d peer_w(-1.770781989233e-03, -2.385015155011e-02, -2.030908760606e-02);
   const Quaternion q = Quaternion::from_hamilton(peer_q.normalized());
-  const Sample& s = r.history.back();
-  ASSERT_NEAR(s.t_s, 86400.0, 1e-9);
-  const double dq = std::min((s.q_bi.coeffs() - q.coeffs()).norm(), (s.q_bi.coeffs() + q.coeffs()).norm());
-  EXPECT_LT(dq, 1e-8);
-  EXPECT_LT((s.w_bi_radps - peer_w).norm(), 1e-8);
-  std::cout << "[ measured ] peer problem, RK4 1 s, one day: |dq| " << dq << ", |dw| "
-            << (s.w_bi_radps - peer_w).norm() << " rad/s, wall " << r.summary.wall_time_s << " s\n";
+  // the orbit integrated with the attitude (magadcs's default) and in closed form (the peers')
+  for (OrbitPropagation prop : {OrbitPropagation::numerical, OrbitPropagation::kepler}) {
+    Scenario sc = peer_problem();
+    sc.orbit_propagation = prop;
+    const Result r = simulate(sc, pd);
+    const Sample& s = r.history.back();
+    ASSERT_NEAR(s.t_s, 86400.0, 1e-9);
+    const double dq = std::min((s.q_bi.coeffs() - q.coeffs()).norm(), (s.q_bi.coeffs() + q.coeffs()).norm());
+    const char* name = prop == OrbitPropagation::kepler ? "kepler" : "numerical";
+    EXPECT_LT(dq, 1e-8) << name;
+    EXPECT_LT((s.w_bi_radps - peer_w).norm(), 1e-8) << name;
+    std::cout << "[ measured ] peer problem, RK4 1 s, one day, " << name << " orbit: |dq| " << dq << ", |dw| "
+              << (s.w_bi_radps - peer_w).norm() << " rad/s, wall " << r.summary.wall_time_s << " s\n";
+  }
+}
+
+// The closed-form orbit (OrbitPropagation::kepler) against the integrated one on three orbits:
+// near-circular, e = 0.05 and e = 0.2 (perigee 7200 km), each with a full inertia, a residual
+// dipole and the P-D law, with RK4 1 s (the fused step, whose orbital frame comes from the half
+// angles of E; moment limits active) and Dormand-Prince at rtol 1e-12 (the plain right-hand
+// side). The integrated orbit is accurate to a fraction of a millimetre here (RK4 at 1 s: local
+// error ~ (n h)^5 r), which the attitude sees through the frame as |dr| / r < 1e-12. The two
+// Dormand-Prince runs take different steps (the integrated one's error test includes r, v), each
+// within its tolerance over one orbit: 1e-10; so that run has a smooth right-hand side: no
+// limits (a clipped moment has a kink that steps of different lengths straddle differently:
+// 1e-8 measured) and a body that stays away from the P-D law's switch at 180 deg (the sign of q4
+// in eq. 5.40). A slip in the frame's quaternion (a
+// sign of nu/2, the wrong axis) or in E is of order 1 and fails at once.
+TEST(Simulator, KeplerOrbitMatchesTheIntegratedOne) {
+  const struct {
+    double a_m, e;
+  } orbits[] = {{6764.44e3, 9.877e-4}, {7200e3, 0.05}, {9000e3, 0.2}};
+  Eigen::Matrix3d I;
+  I << 1.0, 0.05, -0.02, 0.05, 1.4, 0.03, -0.02, 0.03, 0.6;
+  Eigen::Matrix3d Kp;
+  Kp << 0.5, 0.1, 0.0, -0.1, 0.6, 0.05, 0.0, 0.02, 0.4;
+  const control::PdController pd(1e-3 * Kp, 4e-2 * Kp, control::MomentLaw::mapping);
+  for (const auto& o : orbits) {
+    for (Integrator m : {Integrator::rk4, Integrator::dopri5}) {
+      Scenario sc = base_scenario();
+      sc.orbit0 = orbit::to_state({o.a_m, o.e, 63.0 * kDeg, 40.0 * kDeg, 70.0 * kDeg, 10.0 * kDeg});
+      sc.spacecraft.inertia = Inertia(I);
+      sc.spacecraft.residual_dipole_Am2 = Eigen::Vector3d(2e-5, -1e-5, 5e-6);
+      if (m == Integrator::rk4) sc.spacecraft.limits.max_Am2 = Eigen::Vector3d(2e-4, 2e-4, 2e-4);
+      sc.q_bo0 = Quaternion::from_axis_angle({1, -2, 0.5}, 20 * kDeg);
+      sc.w0_radps = Eigen::Vector3d(2e-4, -1e-4, 1.5e-4);
+      sc.duration_s = orbit::period_s(o.a_m);
+      sc.output_step_s = sc.duration_s / 16;
+      sc.integrator.method = m;
+      sc.integrator.step_s = 1.0;
+      sc.integrator.rtol = 1e-12;
+      sc.integrator.atol = 1e-14;
+      const Result num = simulate(sc, pd);
+      sc.orbit_propagation = OrbitPropagation::kepler;
+      const Result kep = simulate(sc, pd);
+      ASSERT_EQ(num.history.size(), kep.history.size());
+      double dq = 0.0, dw = 0.0, dB = 0.0, worst = 0.0, clipped = 0.0;
+      for (std::size_t k = 0; k < num.history.size(); ++k) {
+        const Sample& a = num.history[k];
+        const Sample& b = kep.history[k];
+        dq = std::max(dq, (a.q_bo.canonical().coeffs() - b.q_bo.canonical().coeffs()).norm());
+        dw = std::max(dw, (a.w_bo_radps - b.w_bo_radps).norm());
+        dB = std::max(dB, (a.B_orbit_T - b.B_orbit_T).norm() / a.B_orbit_T.norm());
+        worst = std::max(worst, a.pointing_error_rad);
+        clipped = std::max(clipped, (a.M_cmd_Am2 - a.M_applied_Am2).norm());
+      }
+      const double bound = m == Integrator::rk4 ? 1e-12 : 1e-10;
+      EXPECT_LT(dq, bound) << "e " << o.e << " integrator " << static_cast<int>(m);
+      EXPECT_LT(dw, bound * 1e-2) << "e " << o.e << " integrator " << static_cast<int>(m);  // rates ~1e-3 rad/s
+      EXPECT_LT(dB, 1e-11) << "e " << o.e << " integrator " << static_cast<int>(m);
+      EXPECT_LT(worst, 170 * kDeg);
+      EXPECT_GT(num.history.back().pointing_error_rad, 1e-3);  // it moved: the comparison is not trivial
+      std::cout << "[ measured ] kepler vs integrated orbit, e " << o.e << ", integrator " << static_cast<int>(m)
+                << ": |dq_bo| " << dq << ", |dw_bo| " << dw << " rad/s, |dB_o|/|B| " << dB << ", clipped by "
+                << clipped << " A m^2\n";
+    }
+  }
+}
+
+TEST(Simulator, KeplerOrbitRejectsJ2) {
+  Scenario sc = base_scenario();
+  sc.orbit_propagation = OrbitPropagation::kepler;
+  sc.j2 = true;
+  try {
+    simulate(sc, control::NoControl());
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("kepler"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

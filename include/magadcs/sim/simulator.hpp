@@ -1,9 +1,10 @@
 // The nonlinear simulator (thesis eq. 5.1-5.5, sec. 6.1).
 //
 // State: the inertial attitude q_bi (thesis quaternion), the body rate w_bi (body axes), and
-// the orbit r, v (ECI), integrated together. The orbital frame comes from r, v at each
-// evaluation (sec. 3.2.1), so q_bo = q_bi * q_oi^-1 and w_bo = w_bi - R_bi w_oi (eq. 3.29) hold
-// on any orbit. Torques: gravity gradient with the true mu/r^3 (eq. 3.43), magnetic M x B
+// the orbit r, v (ECI), integrated together (OrbitPropagation::numerical), or the orbit in
+// closed form (OrbitPropagation::kepler: two-body motion, sec. 3.1.1, exact at every stage
+// time). The orbital frame comes from r, v at each evaluation (sec. 3.2.1), so
+// q_bo = q_bi * q_oi^-1 and w_bo = w_bi - R_bi w_oi (eq. 3.29) hold on any orbit. Torques: gravity gradient with the true mu/r^3 (eq. 3.43), magnetic M x B
 // (eq. 3.45) from the commanded moment after actuator limits plus the residual dipole.
 // Integrators (Boost.Odeint): fixed-step RK4, adaptive Dormand-Prince 5(4) or
 // Runge-Kutta-Fehlberg 7(8); the quaternion is renormalised after every step; output at a
@@ -56,6 +57,11 @@ struct IntegratorOptions {
   double max_step_s = 60.0;  // adaptive methods
 };
 
+// How the orbit is followed: integrated with the attitude by the scenario's integrator (point
+// mass, optionally J2), or in closed form from its elements (two-body motion, Kepler's equation
+// solved at each stage time: exact, about a third faster with RK4, J2 excluded).
+enum class OrbitPropagation { numerical, kepler };
+
 enum class RateFrame { body_orbit, body_inertial };  // how the initial rate is given (errata item 7)
 
 struct Settling {
@@ -71,6 +77,7 @@ struct Scenario {
   Spacecraft spacecraft;
   orbit::State orbit0;  // at the epoch
   bool j2 = false;
+  OrbitPropagation orbit_propagation = OrbitPropagation::numerical;
   double mu = orbit::kMuEarth_m3ps2;
   bool gravity_gradient = true;  // the gravity-gradient torque (off for torque-free checks)
   FieldSource field;
