@@ -569,34 +569,34 @@ class Plant {
     d[3] = 0.5 * (-q1 * w1 - q2 * w2 - q3 * w3);
   }
 
-  // One classic Runge-Kutta step of the fused right-hand side, the tableau of rk4_step: the
-  // orbit's four stages first (they depend on r, v and t alone), then the attitude's four, each
-  // given its orbit stage. Measured beside rk4_step on the fused right-hand side and beside
-  // working the orbit one step ahead: the fastest of the three (docs/PERFORMANCE.md).
+  // One classic Runge-Kutta step of the fused right-hand side, the tableau of rk4_step. Each of
+  // the orbit's stages (they depend on r, v and t alone) comes just before the attitude's stage
+  // that takes it, so that the orbit's next stage overlaps the attitude's chain: 12 % faster
+  // than the orbit's four stages first and the attitude's four after them, and faster than
+  // working the orbit one step ahead (docs/PERFORMANCE.md).
   void rk4_step_fused(X& x, double t, double dt) {
     const double dt2 = dt / 2, dt3 = dt / 3, dt6 = dt / 6;
     const std::array<double, 6> xo{x[7], x[8], x[9], x[10], x[11], x[12]};
     std::array<double, 6> xo1 = xo, xot = xo, ko{};
-    OrbitStage st[4];
+    OrbitStage st;
     static constexpr double c[4] = {0.0, 0.5, 0.5, 1.0};  // stage times, in steps
     static constexpr double w[4] = {1.0 / 6, 1.0 / 3, 1.0 / 3, 1.0 / 6};
+    std::array<double, 7> xa{}, k[4]{}, xt{};
+    for (int i = 0; i < 7; ++i) xa[i] = x[i];
     for (int j = 0; j < 4; ++j) {
       if (j > 0)
         for (int i = 0; i < 6; ++i) xot[i] = xo[i] + (c[j] * dt) * ko[i];
-      orbit_stage(t + c[j] * dt, xot.data(), st[j]);
-      for (int i = 0; i < 3; ++i) ko[i] = xot[3 + i], ko[3 + i] = st[j].a[i];
+      orbit_stage(t + c[j] * dt, xot.data(), st);
+      for (int i = 0; i < 3; ++i) ko[i] = xot[3 + i], ko[3 + i] = st.a[i];
       for (int i = 0; i < 6; ++i) xo1[i] += (w[j] * dt) * ko[i];
+      if (j == 0) {
+        attitude_rhs(st, t, xa.data(), k[0].data());
+      } else {
+        for (int i = 0; i < 7; ++i) xt[i] = xa[i] + (c[j] * dt) * k[j - 1][i];
+        attitude_rhs(st, t + c[j] * dt, xt.data(), k[j].data());
+      }
     }
-    std::array<double, 7> xa{}, k1{}, k2{}, k3{}, k4{}, xt{};
-    for (int i = 0; i < 7; ++i) xa[i] = x[i];
-    attitude_rhs(st[0], t, xa.data(), k1.data());
-    for (int i = 0; i < 7; ++i) xt[i] = xa[i] + dt2 * k1[i];
-    attitude_rhs(st[1], t + dt2, xt.data(), k2.data());
-    for (int i = 0; i < 7; ++i) xt[i] = xa[i] + dt2 * k2[i];
-    attitude_rhs(st[2], t + dt2, xt.data(), k3.data());
-    for (int i = 0; i < 7; ++i) xt[i] = xa[i] + dt * k3[i];
-    attitude_rhs(st[3], t + dt, xt.data(), k4.data());
-    for (int i = 0; i < 7; ++i) x[i] = xa[i] + dt6 * k1[i] + dt3 * k2[i] + dt3 * k3[i] + dt6 * k4[i];
+    for (int i = 0; i < 7; ++i) x[i] = xa[i] + dt6 * k[0][i] + dt3 * k[1][i] + dt3 * k[2][i] + dt6 * k[3][i];
     for (int i = 0; i < 6; ++i) x[7 + i] = xo1[i];
   }
 
@@ -605,18 +605,18 @@ class Plant {
   void rk4_step_fused_kepler(X& x, double t, double dt) {
     const double dt2 = dt / 2, dt3 = dt / 3, dt6 = dt / 6;
     if (!(t == end_t_)) kepler_stage(t, end_);
-    const OrbitStage s0 = end_;
-    OrbitStage sh;
-    kepler_stage(t + dt2, sh);
-    end_t_ = t + dt;
-    kepler_stage(end_t_, end_);
     std::array<double, 7> xa{}, k1{}, k2{}, k3{}, k4{}, xt{};
     for (int i = 0; i < 7; ++i) xa[i] = x[i];
-    attitude_rhs(s0, t, xa.data(), k1.data());
+    // each orbit stage just before the attitude's stage that needs it, so that the two overlap
+    attitude_rhs(end_, t, xa.data(), k1.data());
+    OrbitStage sh;
+    kepler_stage(t + dt2, sh);
     for (int i = 0; i < 7; ++i) xt[i] = xa[i] + dt2 * k1[i];
     attitude_rhs(sh, t + dt2, xt.data(), k2.data());
     for (int i = 0; i < 7; ++i) xt[i] = xa[i] + dt2 * k2[i];
     attitude_rhs(sh, t + dt2, xt.data(), k3.data());
+    end_t_ = t + dt;
+    kepler_stage(end_t_, end_);
     for (int i = 0; i < 7; ++i) xt[i] = xa[i] + dt * k3[i];
     attitude_rhs(end_, end_t_, xt.data(), k4.data());
     for (int i = 0; i < 7; ++i) x[i] = xa[i] + dt6 * k1[i] + dt3 * k2[i] + dt3 * k3[i] + dt6 * k4[i];
