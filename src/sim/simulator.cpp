@@ -259,6 +259,11 @@ class Plant {
         res_(sc.spacecraft.residual_dipole_Am2),
         dipole_(sc.field.dipole.has_value()) {
     if (sc.orbit_propagation == OrbitPropagation::kepler) kepler_.emplace(sc.orbit0, sc.mu, half_step_s_);
+    if (pd_ != nullptr) {
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) kp_[i][j] = pd_->Kp()(i, j), kd_[i][j] = pd_->Kd()(i, j);
+      pd_projection_ = pd_->law() == control::MomentLaw::projection;
+    }
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) {
         I_[i][j] = sc.spacecraft.inertia.matrix()(i, j);
@@ -521,16 +526,24 @@ class Plant {
       // method on R_bo would put a square root and a quotient on the attitude's chain
       const double p1 = -o.q_oi[0], p2 = -o.q_oi[1], p3 = -o.q_oi[2], p4 = o.q_oi[3];
       const double inv_n = std::sqrt(n2) * sc;  // 1 / |q|
-      const Quaternion q_bo((q4 * p1 + p4 * q1 - (q2 * p3 - q3 * p2)) * inv_n,
-                            (q4 * p2 + p4 * q2 - (q3 * p1 - q1 * p3)) * inv_n,
-                            (q4 * p3 + p4 * q3 - (q1 * p2 - q2 * p1)) * inv_n,
-                            (q4 * p4 - (q1 * p1 + q2 * p2 + q3 * p3)) * inv_n);
+      const double a1 = q4 * p1 + p4 * q1 - (q2 * p3 - q3 * p2), a2 = q4 * p2 + p4 * q2 - (q3 * p1 - q1 * p3),
+                   a3 = q4 * p3 + p4 * q3 - (q1 * p2 - q2 * p1), a4 = q4 * p4 - (q1 * p1 + q2 * p2 + q3 * p3);
       if (pd_ != nullptr) {
-        M = pd_->command(q_bo, {wb1, wb2, wb3}, {b[0], b[1], b[2]}, o.B2);  // inline: a final class
+        // the P-D law (eq. 5.40, control::PdController::command) inline: theta = 2 sign(q4) q_bo
+        // with q_bo = a / |q|, and Kp theta formed as (2 sign(a4) / |q|) (Kp a), so that the
+        // products with Kp wait for a alone, not for the square root and the quotient
+        // (pinned to PdController::command by Simulator.FusedRightHandSideMatchesThePlainOne)
+        const double f = (a4 < 0.0 ? -2.0 : 2.0) * inv_n;
+        double u[3];
+        for (int i = 0; i < 3; ++i)
+          u[i] = -(f * (kp_[i][0] * a1 + kp_[i][1] * a2 + kp_[i][2] * a3) +
+                   (kd_[i][0] * wb1 + kd_[i][1] * wb2 + kd_[i][2] * wb3));
+        const Eigen::Vector3d U(u[0], u[1], u[2]), Bb(b[0], b[1], b[2]);
+        M = pd_projection_ ? control::moment_from_torque(U, Bb, o.B2) : control::moment_from_mapping(U, Bb, o.B2);
       } else {
         control::Measurement m;
         m.t_s = t;
-        m.q_bo = q_bo;
+        m.q_bo = Quaternion(a1 * inv_n, a2 * inv_n, a3 * inv_n, a4 * inv_n);
         m.w_bo_radps = {wb1, wb2, wb3};
         m.w_bi_radps = {w1, w2, w3};
         m.B_body_T = {b[0], b[1], b[2]};
@@ -642,7 +655,9 @@ class Plant {
   double theta0_;
   double year0_;
   bool fast_;
-  control::PdController* pd_;  // the P-D law, called without the virtual dispatch
+  control::PdController* pd_;  // the P-D law, inline in the fused right-hand side
+  double kp_[3][3]{}, kd_[3][3]{};  // its gains
+  bool pd_projection_ = false;      // its moment law
   Eigen::Vector3d held_ = Eigen::Vector3d::Zero();
   long rhs_ = 0;
   double trig_t_ = std::numeric_limits<double>::quiet_NaN();

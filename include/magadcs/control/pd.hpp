@@ -46,6 +46,10 @@ class PdController final : public Controller {
     return std::make_unique<PdController>(*this);
   }
 
+  [[nodiscard]] const Eigen::Matrix3d& Kp() const { return Kp_; }
+  [[nodiscard]] const Eigen::Matrix3d& Kd() const { return Kd_; }
+  [[nodiscard]] MomentLaw law() const { return law_; }
+
   // The law's output before it is made perpendicular to B.
   [[nodiscard, gnu::always_inline]] Eigen::Vector3d demand(const Quaternion& q_bo, const Eigen::Vector3d& w_bo_radps) const {
     return -(Kp_ * attitude_error(q_bo) + Kd_ * w_bo_radps);  // eq. 5.40
