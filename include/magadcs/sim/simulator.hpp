@@ -59,7 +59,7 @@ struct IntegratorOptions {
 
 // How the orbit is followed: integrated with the attitude by the scenario's integrator (point
 // mass, optionally J2), or in closed form from its elements (two-body motion, Kepler's equation
-// solved at each stage time: exact, about a third faster with RK4, J2 excluded).
+// solved at each stage time: exact, a quarter less time with RK4, J2 excluded).
 enum class OrbitPropagation { numerical, kepler };
 
 enum class RateFrame { body_orbit, body_inertial };  // how the initial rate is given (errata item 7)
