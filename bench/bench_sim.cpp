@@ -105,33 +105,26 @@ void BM_magadcs_dopri5_1e8_dipole(benchmark::State& state) {
 BENCHMARK(BM_magadcs_dopri5_1e8_dipole)->Unit(benchmark::kMillisecond);
 
 // The same law on the HokieSat orbit (sec. 6.1.1) with the full field to degree 10 (the thesis's
-// IGRF table) in place of the dipole.
-void BM_magadcs_rk4_1s_igrf10_hokiesat(benchmark::State& state) {
+// IGRF table) in place of the dipole, RK4 at 1 s.
+sim::Scenario hokiesat_igrf10(sim::OrbitPropagation propagation) {
   sim::Scenario sc = peer_problem(86400.0);
   sc.epoch = Epoch::parse("1999-07-27T02:51:34.6");
   sc.orbit0 = orbit::to_state({6764.44e3, 9.877e-4, 51.6 * kDeg, 356.9 * kDeg, 143.5 * kDeg, 216.6 * kDeg});
   sc.mu = orbit::kMuEarth_m3ps2;
+  sc.orbit_propagation = propagation;
   sc.field = {};
   sc.field.model = std::make_shared<field::FieldModel>(field::builtin_model("thesis-b1"));
   sc.field.options.degree = 10;
   sc.integrator.method = sim::Integrator::rk4;
   sc.integrator.step_s = 1.0;
-  run_magadcs(state, sc);
+  return sc;
+}
+void BM_magadcs_rk4_1s_igrf10_hokiesat(benchmark::State& state) {
+  run_magadcs(state, hokiesat_igrf10(sim::OrbitPropagation::numerical));
 }
 BENCHMARK(BM_magadcs_rk4_1s_igrf10_hokiesat)->Unit(benchmark::kMillisecond);
-
 void BM_magadcs_rk4_1s_igrf10_hokiesat_kepler(benchmark::State& state) {
-  sim::Scenario sc = peer_problem(86400.0);
-  sc.epoch = Epoch::parse("1999-07-27T02:51:34.6");
-  sc.orbit0 = orbit::to_state({6764.44e3, 9.877e-4, 51.6 * kDeg, 356.9 * kDeg, 143.5 * kDeg, 216.6 * kDeg});
-  sc.mu = orbit::kMuEarth_m3ps2;
-  sc.orbit_propagation = sim::OrbitPropagation::kepler;
-  sc.field = {};
-  sc.field.model = std::make_shared<field::FieldModel>(field::builtin_model("thesis-b1"));
-  sc.field.options.degree = 10;
-  sc.integrator.method = sim::Integrator::rk4;
-  sc.integrator.step_s = 1.0;
-  run_magadcs(state, sc);
+  run_magadcs(state, hokiesat_igrf10(sim::OrbitPropagation::kepler));
 }
 BENCHMARK(BM_magadcs_rk4_1s_igrf10_hokiesat_kepler)->Unit(benchmark::kMillisecond);
 

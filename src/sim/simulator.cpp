@@ -88,6 +88,44 @@ using M3 = std::array<std::array<double, 3>, 3>;  // a 3x3 matrix as plain scala
   return q4 < 0.0 ? Quaternion(-q1, -q2, -q3, -q4) : Quaternion(q1, q2, q3, q4);
 }
 
+// The cosine and sine of an angle theta0 + rate t, cached per time. RK4 moves by half steps:
+// from one call to the next a half step later the cached pair is turned by the half step's
+// (rounding 1e-16 per turn; a fresh sine and cosine every ninth time keeps it from adding up).
+class TurnedAngle {
+ public:
+  TurnedAngle(double theta0_rad, double rate_radps, double half_step_s)
+      : theta0_(theta0_rad),
+        rate_(rate_radps),
+        half_step_s_(half_step_s),
+        half_c_(std::cos(rate_radps * half_step_s)),
+        half_s_(std::sin(rate_radps * half_step_s)) {}
+
+  [[gnu::always_inline]] void at(double t) {
+    if (t == t_) return;
+    if (t - t_ == half_step_s_ && chain_ < 8) {
+      const double c = c_ * half_c_ - s_ * half_s_;
+      s_ = s_ * half_c_ + c_ * half_s_;
+      c_ = c;
+      ++chain_;
+    } else {
+      const double th = theta0_ + rate_ * t;
+      c_ = std::cos(th);
+      s_ = std::sin(th);
+      chain_ = 0;
+    }
+    t_ = t;
+  }
+  [[nodiscard]] double c() const { return c_; }
+  [[nodiscard]] double s() const { return s_; }
+
+ private:
+  double theta0_, rate_, half_step_s_;  // half_step_s_ NaN: no turning (the adaptive methods)
+  double half_c_, half_s_;
+  double t_ = std::numeric_limits<double>::quiet_NaN();
+  double c_ = 1.0, s_ = 0.0;
+  int chain_ = 0;
+};
+
 // Two-body motion in closed form (sec. 3.1.1) at the simulator's stage times, with the orbital
 // frame (sec. 3.2.1) as a quaternion. The elements come from the initial state: h = r x v, the
 // eccentricity vector e = v x h / mu - r/|r|, a from the energy; perifocal axes P (to perigee),
@@ -101,7 +139,7 @@ using M3 = std::array<std::array<double, 3>, 3>;  // a 3x3 matrix as plain scala
 // q_nu = (0, -sin nu/2, 0, cos nu/2) (eq. 3.24) and R_oi(0) the rows Q, -W, -P; so
 // q_oi = q_nu q_oi(0), a product in place of Shepperd's method on R_oi. An orbit with e below
 // 1e-12 is taken as circular (E = M, perigee at the initial position: a shift below 1e-12 a),
-// and the half angle M/2 is turned from call to call by RK4's half step as turn_earth() does.
+// and its half angle M/2 is a TurnedAngle.
 class KeplerTrack {
  public:
   struct Point {
@@ -143,8 +181,7 @@ class KeplerTrack {
     R0.row(1) = -W_;
     R0.row(2) = -P_;
     q0_ = Quaternion::from_matrix(R0);
-    half_c_ = std::cos(0.5 * n_ * half_step_s_);  // M/2 turns by n h/4 in RK4's half step h/2
-    half_s_ = std::sin(0.5 * n_ * half_step_s_);
+    half_M_.emplace(0.5 * M0_, 0.5 * n_, half_step_s_);  // M/2 = M0/2 + (n/2) t
   }
 
   [[nodiscard]] double mu() const { return mu_; }
@@ -157,20 +194,13 @@ class KeplerTrack {
     double s, c;  // sin E/2, cos E/2
     const double M = M0_ + n_ * t;
     if (e_ == 0.0) {
-      if (t - t_ == half_step_s_ && chain_ < 8) {
-        const double cn = c_ * half_c_ - s_ * half_s_;
-        s = s_ * half_c_ + c_ * half_s_;
-        c = cn;
-        ++chain_;
-      } else {
-        s = std::sin(0.5 * M), c = std::cos(0.5 * M);
-        chain_ = 0;
-      }
+      half_M_->at(t);
+      s = half_M_->s(), c = half_M_->c();
       E_ = M;
     } else {
       solve(M, s, c);
     }
-    s_ = s, c_ = c, t_ = t;
+    t_ = t;
     const double cosE = 1.0 - 2.0 * s * s;
     double cn2 = c, sn2 = s, inv_rho = 1.0;
     if (e_ != 0.0) {
@@ -226,12 +256,11 @@ class KeplerTrack {
   double a_ = 0.0, e_ = 0.0, n_ = 0.0, M0_ = 0.0, s1me_ = 1.0, s1pe_ = 1.0, vfac_ = 0.0, hn_ = 0.0;
   Eigen::Vector3d P_, Q_, W_;
   Quaternion q0_;
-  double half_c_ = 1.0, half_s_ = 0.0;
+  std::optional<TurnedAngle> half_M_;  // M/2 on a circular orbit
   // the last call
   double t_ = std::numeric_limits<double>::quiet_NaN();
-  double s_ = 0.0, c_ = 1.0, E_ = 0.0;
+  double E_ = 0.0;
   double M_prev_ = std::numeric_limits<double>::quiet_NaN(), cosE_prev_ = 1.0;
-  int chain_ = 0;
   Point pt_{};
 };
 
@@ -244,14 +273,12 @@ class Plant {
         limited_(
             (sc.spacecraft.limits.max_Am2.array() > 0.0 && sc.spacecraft.limits.max_Am2.array().isFinite())
                 .any()),
-        theta0_(theta0),
         year0_(year0),
         fast_(!(continuous_ && ctrl.needs_field_rate())),
         pd_(dynamic_cast<control::PdController*>(&ctrl)),
         half_step_s_(sc.integrator.method == Integrator::rk4 ? 0.5 * sc.integrator.step_s
                                                               : std::numeric_limits<double>::quiet_NaN()),
-        half_c_(std::cos(sc.field.earth_rate_radps * half_step_s_)),
-        half_s_(std::sin(sc.field.earth_rate_radps * half_step_s_)),
+        earth_(theta0, sc.field.earth_rate_radps, half_step_s_),
         diagonal_(sc.spacecraft.inertia.is_diagonal()),
         j2_(sc.j2),
         gg_(sc.gravity_gradient),
@@ -272,27 +299,11 @@ class Plant {
   }
 
   // The Earth rotation angle (eq. 3.19) as its cosine and sine, cached per time: RK stages share times.
-  [[gnu::always_inline]] void turn_earth(double t) {
-    if (t == trig_t_) return;
-    if (t - trig_t_ == half_step_s_ && trig_chain_ < 8) {
-      // RK4 moves by half steps: turn the cached angle by the half step's (rounding 1e-16 per
-      // turn; a fresh sine and cosine every ninth time keeps it from adding up)
-      const double c = trig_c_ * half_c_ - trig_s_ * half_s_;
-      trig_s_ = trig_s_ * half_c_ + trig_c_ * half_s_;
-      trig_c_ = c;
-      ++trig_chain_;
-    } else {
-      const double th = theta0_ + sc_.field.earth_rate_radps * t;
-      trig_c_ = std::cos(th);
-      trig_s_ = std::sin(th);
-      trig_chain_ = 0;
-    }
-    trig_t_ = t;
-  }
+  [[gnu::always_inline]] void turn_earth(double t) { earth_.at(t); }
 
   [[gnu::always_inline]] Eigen::Vector3d field_eci(double t, const Eigen::Vector3d& r) {
     turn_earth(t);
-    const double c = trig_c_, s = trig_s_;
+    const double c = earth_.c(), s = earth_.s();
     const Eigen::Vector3d r_e(c * r.x() + s * r.y(), -s * r.x() + c * r.y(), r.z());  // ECI -> ECEF
     const Eigen::Vector3d B_e =
         sc_.field.dipole ? sc_.field.dipole->ecef(r_e)
@@ -463,7 +474,7 @@ class Plant {
       // in ECI with the orbital frame's 1/|r| and the cached Earth angle (eq. 2.47-2.49)
       if (!(r2 >= kCoreRadius2_m2)) throw Error("dipole field: radius is inside the Earth's core (3485 km)");
       turn_earth(t);
-      B = sc_.field.dipole->eci_unchecked(Eigen::Vector3d(rx, ry, rz), inv_r, trig_c_, trig_s_);
+      B = sc_.field.dipole->eci_unchecked(Eigen::Vector3d(rx, ry, rz), inv_r, earth_.c(), earth_.s());
     } else {
       B = field_eci(t, Eigen::Vector3d(rx, ry, rz));
     }
@@ -489,7 +500,7 @@ class Plant {
       if (!(inv_r * inv_r * kCoreRadius2_m2 <= 1.0))
         throw Error("dipole field: radius is inside the Earth's core (3485 km)");
       turn_earth(t);
-      B = sc_.field.dipole->eci_unchecked(r, inv_r, trig_c_, trig_s_);
+      B = sc_.field.dipole->eci_unchecked(r, inv_r, earth_.c(), earth_.s());
     } else {
       B = field_eci(t, r);
     }
@@ -588,7 +599,7 @@ class Plant {
   // than the orbit's four stages first and the attitude's four after them, and faster than
   // working the orbit one step ahead (docs/PERFORMANCE.md).
   void rk4_step_fused(X& x, double t, double dt) {
-    const double dt2 = dt / 2, dt3 = dt / 3, dt6 = dt / 6;
+    const double dt3 = dt / 3, dt6 = dt / 6;
     const std::array<double, 6> xo{x[7], x[8], x[9], x[10], x[11], x[12]};
     std::array<double, 6> xo1 = xo, xot = xo, ko{};
     OrbitStage st;
@@ -652,7 +663,6 @@ class Plant {
   control::Controller& ctrl_;
   bool continuous_;
   bool limited_;
-  double theta0_;
   double year0_;
   bool fast_;
   control::PdController* pd_;  // the P-D law, inline in the fused right-hand side
@@ -660,12 +670,8 @@ class Plant {
   bool pd_projection_ = false;      // its moment law
   Eigen::Vector3d held_ = Eigen::Vector3d::Zero();
   long rhs_ = 0;
-  double trig_t_ = std::numeric_limits<double>::quiet_NaN();
-  double trig_c_ = 1.0;
-  double trig_s_ = 0.0;
-  int trig_chain_ = 0;
   double half_step_s_;  // RK4's half step (NaN for the adaptive methods)
-  double half_c_, half_s_;  // cos, sin of the Earth's turn in half_step_s_
+  TurnedAngle earth_;   // the Earth rotation angle theta_g(t) (eq. 3.19)
   // the scenario's constants, copied for the fused right-hand side
   bool diagonal_;  // principal body axes
   bool j2_;
