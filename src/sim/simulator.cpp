@@ -149,7 +149,7 @@ class KeplerTrack {
     double q_oi[4];     // R(q_oi) = R_oi
   };
 
-  KeplerTrack(const orbit::State& s0, double mu, double half_step_s) : mu_(mu), half_step_s_(half_step_s) {
+  KeplerTrack(const orbit::State& s0, double mu, double half_step_s) {
     const Eigen::Vector3d r0 = s0.r_eci_m, v0 = s0.v_eci_mps;
     const Eigen::Vector3d h = r0.cross(v0);
     const double r0n = r0.norm();
@@ -181,10 +181,9 @@ class KeplerTrack {
     R0.row(1) = -W_;
     R0.row(2) = -P_;
     q0_ = Quaternion::from_matrix(R0);
-    half_M_.emplace(0.5 * M0_, 0.5 * n_, half_step_s_);  // M/2 = M0/2 + (n/2) t
+    half_M_.emplace(0.5 * M0_, 0.5 * n_, half_step_s);  // M/2 = M0/2 + (n/2) t
   }
 
-  [[nodiscard]] double mu() const { return mu_; }
   [[nodiscard]] double h_m2ps() const { return hn_; }       // |r x v|
   [[nodiscard]] const Eigen::Vector3d& normal() const { return W_; }
 
@@ -252,7 +251,6 @@ class KeplerTrack {
     cosE_prev_ = 1.0 - 2.0 * s * s;
   }
 
-  double mu_, half_step_s_;
   double a_ = 0.0, e_ = 0.0, n_ = 0.0, M0_ = 0.0, s1me_ = 1.0, s1pe_ = 1.0, vfac_ = 0.0, hn_ = 0.0;
   Eigen::Vector3d P_, Q_, W_;
   Quaternion q0_;
