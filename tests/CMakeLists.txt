@@ -9,6 +9,7 @@ add_executable(magadcs_tests
   field/test_dipole.cpp
   field/test_loaders.cpp
   orbit/test_kepler.cpp
+  sim/test_kepler_track.cpp
   orbit/test_elements.cpp
   orbit/test_propagator.cpp
   orbit/test_orbital_frame.cpp
