@@ -124,7 +124,7 @@ class KeplerTrack {
   [[nodiscard]] double h_m2ps() const { return hn_; }       // |r x v|
   [[nodiscard]] const Eigen::Vector3d& normal() const { return W_; }
 
-  // The orbit at t [s after the epoch].
+  // The orbit at t [s after the epoch]; the reference holds until the next call.
   const Point& at(double t) {
     if (t == t_) return pt_;
     double s, c;  // sin E/2, cos E/2
