@@ -110,11 +110,6 @@ class Plant {
         res_(sc.spacecraft.residual_dipole_Am2),
         dipole_(sc.field.dipole.has_value()) {
     if (sc.orbit_propagation == OrbitPropagation::kepler) kepler_.emplace(sc.orbit0, sc.mu, half_step_s_);
-    if (pd_ != nullptr) {
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) kp_[i][j] = pd_->Kp()(i, j), kd_[i][j] = pd_->Kd()(i, j);
-      pd_projection_ = pd_->law() == control::MomentLaw::projection;
-    }
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) {
         I_[i][j] = sc.spacecraft.inertia.matrix()(i, j);
@@ -293,17 +288,23 @@ class Plant {
       o.woy = -hn * inv_r * inv_r;                                       // eq. 5.15 with the true rate
       o.woz = 0.0;
     }
+    stage_field(t, Eigen::Vector3d(rx, ry, rz), inv_r, o);
+  }
+
+  // The field's part of an orbit stage at (t, r) given 1/|r|: B in ECI and |B|^2. The dipole in
+  // ECI with the cached Earth angle (eq. 2.47-2.49); any other model through field_eci().
+  [[gnu::always_inline]] void stage_field(double t, const Eigen::Vector3d& r, double inv_r, OrbitStage& o) {
     Eigen::Vector3d B;
     if (dipole_) {
-      // in ECI with the orbital frame's 1/|r| and the cached Earth angle (eq. 2.47-2.49)
-      if (!(r2 >= kCoreRadius2_m2)) throw Error("dipole field: radius is inside the Earth's core (3485 km)");
+      if (!(inv_r * inv_r * kCoreRadius2_m2 <= 1.0))
+        throw Error("dipole field: radius is inside the Earth's core (3485 km)");
       turn_earth(t);
-      B = sc_.field.dipole->eci_unchecked(Eigen::Vector3d(rx, ry, rz), inv_r, earth_.c(), earth_.s());
+      B = sc_.field.dipole->eci_unchecked(r, inv_r, earth_.c(), earth_.s());
     } else {
-      B = field_eci(t, Eigen::Vector3d(rx, ry, rz));
+      B = field_eci(t, r);
     }
     o.B[0] = B.x(), o.B[1] = B.y(), o.B[2] = B.z();
-    o.B2 = o.B[0] * o.B[0] + o.B[1] * o.B[1] + o.B[2] * o.B[2];  // = |B_b|^2: R_bi is a rotation
+    o.B2 = B.squaredNorm();  // = |B_b|^2: R_bi is a rotation
   }
 
   // The orbit's half from the closed-form orbit at t (OrbitPropagation::kepler): the frame's
@@ -318,18 +319,7 @@ class Plant {
     for (int i = 0; i < 3; ++i) o.a[i] = -o.mu_r3 * p.r[i];  // eq. 3.12
     o.woy = -kepler_->h_m2ps() * inv_r * inv_r;               // eq. 5.15 with the true rate
     o.woz = 0.0;
-    const Eigen::Vector3d r(p.r[0], p.r[1], p.r[2]);
-    Eigen::Vector3d B;
-    if (dipole_) {
-      if (!(inv_r * inv_r * kCoreRadius2_m2 <= 1.0))
-        throw Error("dipole field: radius is inside the Earth's core (3485 km)");
-      turn_earth(t);
-      B = sc_.field.dipole->eci_unchecked(r, inv_r, earth_.c(), earth_.s());
-    } else {
-      B = field_eci(t, r);
-    }
-    o.B[0] = B.x(), o.B[1] = B.y(), o.B[2] = B.z();
-    o.B2 = B.squaredNorm();
+    stage_field(t, Eigen::Vector3d(p.r[0], p.r[1], p.r[2]), inv_r, o);
   }
 
   // The attitude's half: qw = q_bi (4), w_bi (3) -> their rates (eq. 3.42, 3.34).
@@ -364,17 +354,8 @@ class Plant {
       const double a1 = q4 * p1 + p4 * q1 - (q2 * p3 - q3 * p2), a2 = q4 * p2 + p4 * q2 - (q3 * p1 - q1 * p3),
                    a3 = q4 * p3 + p4 * q3 - (q1 * p2 - q2 * p1), a4 = q4 * p4 - (q1 * p1 + q2 * p2 + q3 * p3);
       if (pd_ != nullptr) {
-        // the P-D law (eq. 5.40, control::PdController::command) inline: theta = 2 sign(q4) q_bo
-        // with q_bo = a / |q|, and Kp theta formed as (2 sign(a4) / |q|) (Kp a), so that the
-        // products with Kp wait for a alone, not for the square root and the quotient
-        // (pinned to PdController::command by Simulator.FusedRightHandSideMatchesThePlainOne)
-        const double f = (a4 < 0.0 ? -2.0 : 2.0) * inv_n;
-        double u[3];
-        for (int i = 0; i < 3; ++i)
-          u[i] = -(f * (kp_[i][0] * a1 + kp_[i][1] * a2 + kp_[i][2] * a3) +
-                   (kd_[i][0] * wb1 + kd_[i][1] * wb2 + kd_[i][2] * wb3));
-        const Eigen::Vector3d U(u[0], u[1], u[2]), Bb(b[0], b[1], b[2]);
-        M = pd_projection_ ? control::moment_from_torque(U, Bb, o.B2) : control::moment_from_mapping(U, Bb, o.B2);
+        // the P-D law inline (pinned to PdController::command by FusedRightHandSideMatchesThePlainOne)
+        M = pd_->command_scaled({a1, a2, a3, a4}, inv_n, {wb1, wb2, wb3}, {b[0], b[1], b[2]}, o.B2);
       } else {
         control::Measurement m;
         m.t_s = t;
@@ -468,8 +449,7 @@ class Plant {
     for (int i = 0; i < 7; ++i) xt[i] = xa[i] + dt * k3[i];
     attitude_rhs(end_, end_t_, xt.data(), k4.data());
     for (int i = 0; i < 7; ++i) x[i] = xa[i] + dt6 * k1[i] + dt3 * k2[i] + dt3 * k3[i] + dt6 * k4[i];
-    const KeplerTrack::Point& p = kepler_->at(end_t_);
-    for (int i = 0; i < 3; ++i) x[7 + i] = p.r[i], x[10 + i] = p.v[i];
+    sync_orbit(x, end_t_);
   }
 
   void sample(double t, const X& x) {
@@ -490,8 +470,6 @@ class Plant {
   double year0_;
   bool fast_;
   control::PdController* pd_;  // the P-D law, inline in the fused right-hand side
-  double kp_[3][3]{}, kd_[3][3]{};  // its gains
-  bool pd_projection_ = false;      // its moment law
   Eigen::Vector3d held_ = Eigen::Vector3d::Zero();
   long rhs_ = 0;
   double half_step_s_;  // RK4's half step (NaN for the adaptive methods)

@@ -46,9 +46,21 @@ class PdController final : public Controller {
     return std::make_unique<PdController>(*this);
   }
 
-  [[nodiscard]] const Eigen::Matrix3d& Kp() const { return Kp_; }
-  [[nodiscard]] const Eigen::Matrix3d& Kd() const { return Kd_; }
-  [[nodiscard]] MomentLaw law() const { return law_; }
+  // command() for q_bo = a * inv_norm (a not yet normalised, inv_norm = 1/|a|), inline, for the
+  // simulator's right-hand side: Kp theta is formed as (2 sign(a4) inv_norm) (Kp a), so that the
+  // products with Kp wait for a alone, not for the square root and quotient of the norm.
+  [[gnu::always_inline]] Eigen::Vector3d command_scaled(const Eigen::Vector4d& a, double inv_norm,
+                                                        const Eigen::Vector3d& w_bo_radps,
+                                                        const Eigen::Vector3d& B_body_T, double B2_T2) const {
+    const double f = (a[3] < 0.0 ? -2.0 : 2.0) * inv_norm;  // theta = 2 sign(q4) q (attitude_error)
+    // eq. 5.40 row by row: Eigen's product of the 3x3 by the 3-vector was measured slower here
+    Eigen::Vector3d u;
+    for (int i = 0; i < 3; ++i)
+      u[i] = -(f * (Kp_(i, 0) * a[0] + Kp_(i, 1) * a[1] + Kp_(i, 2) * a[2]) +
+               (Kd_(i, 0) * w_bo_radps[0] + Kd_(i, 1) * w_bo_radps[1] + Kd_(i, 2) * w_bo_radps[2]));
+    return law_ == MomentLaw::projection ? moment_from_torque(u, B_body_T, B2_T2)
+                                         : moment_from_mapping(u, B_body_T, B2_T2);
+  }
 
   // The law's output before it is made perpendicular to B.
   [[nodiscard, gnu::always_inline]] Eigen::Vector3d demand(const Quaternion& q_bo, const Eigen::Vector3d& w_bo_radps) const {
