@@ -4,15 +4,14 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
 #include <optional>
 
 #include "magadcs/attitude/quaternion.hpp"
-#include "magadcs/error.hpp"
 #include "magadcs/orbit/elements.hpp"
 #include "magadcs/orbit/kepler.hpp"
+#include "magadcs/orbit/orbital_frame.hpp"
 
 namespace magadcs::sim {
 
@@ -55,9 +54,8 @@ class TurnedAngle {
 };
 
 // Two-body motion in closed form (sec. 3.1.1) at the simulator's stage times, with the orbital
-// frame (sec. 3.2.1) as a quaternion. The elements come from the initial state: h = r x v, the
-// eccentricity vector e = v x h / mu - r/|r|, a from the energy; perifocal axes P (to perigee),
-// Q = W x P, W = h/|h|. At time t:
+// frame (sec. 3.2.1) as a quaternion. The elements come from the initial state
+// (orbit::to_elements); perifocal axes P (to perigee), Q = W x P, W = h/|h|. At time t:
 //   M = M0 + n t (eq. 3.16),  E - e sin E = M (Newton's method from the last call's E, a half
 //   step away in RK4: one or two iterations; orbit::solve_kepler when it does not converge),
 //   r = a (1 - e cos E),  r^ = cos nu P + sin nu Q,  v = sqrt(mu/p) (-sin nu P + (e + cos nu) Q),
@@ -66,8 +64,8 @@ class TurnedAngle {
 // The orbital frame turns by nu about W, its own -o2 axis: R_oi(nu) = R(q_nu) R_oi(0) with
 // q_nu = (0, -sin nu/2, 0, cos nu/2) (eq. 3.24) and R_oi(0) the rows Q, -W, -P; so
 // q_oi = q_nu q_oi(0), a product in place of Shepperd's method on R_oi. An orbit with e below
-// 1e-12 is taken as circular (E = M, perigee at the initial position: a shift below 1e-12 a),
-// and its half angle M/2 is a TurnedAngle.
+// orbit::kCircularTolerance (1e-11) is taken as circular (E = M from the node: a shift below
+// 1e-11 a), and its half angle M/2 is a TurnedAngle.
 class KeplerTrack {
  public:
   struct Point {
@@ -78,45 +76,24 @@ class KeplerTrack {
   };
 
   // From the state at t = 0 (ECI) and mu [m^3/s^2]; half_step_s: RK4's half step, over which
-  // a circular orbit's M/2 is turned rather than recomputed (NaN: always recomputed). Throws
-  // Error for a non-finite or zero state, a non-positive or non-finite mu, and an orbit that is
-  // not bound (e >= 1).
+  // a circular orbit's M/2 is turned rather than recomputed (NaN: always recomputed). The
+  // elements are orbit::to_elements's, whose Errors (a non-finite or zero state, mu, r and v
+  // parallel, an orbit that is not bound) this passes on; the perifocal axes are the rows of
+  // orbit::R_oi_from_elements at u = argp (eq. 3.22: o1 = Q, o2 = -W, o3 = -P at perigee).
   explicit KeplerTrack(const orbit::State& s0, double mu, double half_step_s) {
-    orbit::validate(s0);
-    if (!(mu > 0.0 && std::isfinite(mu))) throw Error("kepler orbit: mu must be positive and finite");
-    const Eigen::Vector3d r0 = s0.r_eci_m, v0 = s0.v_eci_mps;
-    const Eigen::Vector3d h = r0.cross(v0);
-    const double r0n = r0.norm();
-    if (!(h.norm() > 0.0)) throw Error("kepler orbit: r and v are parallel (no orbital plane)");
-    W_ = h.normalized();
-    const Eigen::Vector3d ev = v0.cross(h) / mu - r0 / r0n;
-    e_ = ev.norm();
-    a_ = 1.0 / (2.0 / r0n - v0.squaredNorm() / mu);
-    if (!(a_ > 0.0 && e_ < 1.0 && std::isfinite(a_)))
-      throw Error("kepler orbit: the initial state is not a bound orbit (e = " + format_number(e_, 6) + ")");
-    const double p = h.squaredNorm() / mu;
-    if (e_ < 1e-12) {
-      e_ = 0.0;
-      P_ = r0 / r0n;
-      M0_ = 0.0;
-    } else {
-      // in the orbit plane exactly: e's rounding (1e-16 of v^2 r / mu) is a large part of a small e
-      P_ = (ev - ev.dot(W_) * W_).normalized();
-      const Eigen::Vector3d Qt = W_.cross(P_);
-      const double nu0 = std::atan2(r0.dot(Qt), r0.dot(P_));
-      const double E0 = orbit::eccentric_from_true(nu0, e_);
-      M0_ = E0 - e_ * std::sin(E0);
-    }
-    Q_ = W_.cross(P_);
-    n_ = std::sqrt(mu / (a_ * a_ * a_));
+    const orbit::Elements el = orbit::to_elements(s0, mu);
+    // below orbit::kCircularTolerance to_elements measures nu from the node: taken as circular
+    e_ = el.e < orbit::kCircularTolerance ? 0.0 : el.e;
+    a_ = el.a_m;
+    const Eigen::Matrix3d R0 = orbit::R_oi_from_elements(el.i_rad, el.raan_rad, el.argp_rad);
+    P_ = -R0.row(2).transpose(), Q_ = R0.row(0).transpose(), W_ = -R0.row(1).transpose();
+    M0_ = e_ == 0.0 ? el.nu_rad : orbit::mean_from_true(el.nu_rad, e_);
+    n_ = orbit::mean_motion_radps(a_, mu);
+    const double p = a_ * (1.0 - e_ * e_);  // semi-latus rectum
     s1me_ = std::sqrt(1.0 - e_);
     s1pe_ = std::sqrt(1.0 + e_);
     vfac_ = std::sqrt(mu / p);
-    hn_ = h.norm();
-    Eigen::Matrix3d R0;
-    R0.row(0) = Q_;
-    R0.row(1) = -W_;
-    R0.row(2) = -P_;
+    hn_ = std::sqrt(mu * p);
     q0_ = Quaternion::from_matrix(R0);
     half_M_.emplace(0.5 * M0_, 0.5 * n_, half_step_s);  // M/2 = M0/2 + (n/2) t
   }
