@@ -22,7 +22,9 @@ add_library(magadcs
   orbit/earth_rotation.cpp
   attitude/quaternion.cpp
   attitude/dynamics.cpp
+  attitude/equilibrium.cpp
   control/actuation.cpp
+  control/controller.cpp
   control/pd.cpp
   control/riccati.cpp
   control/linear_model.cpp

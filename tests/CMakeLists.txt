@@ -15,12 +15,14 @@ add_executable(magadcs_tests
   orbit/test_orbital_frame.cpp
   attitude/test_quaternion.cpp
   attitude/test_dynamics.cpp
+  attitude/test_equilibrium.cpp
   sim/test_simulator.cpp
   sim/test_reference_scipy.cpp
   io/test_scenario.cpp
   control/test_control.cpp
   control/test_riccati.cpp
   control/test_linear_model.cpp
+  control/test_full_inertia.cpp
   control/test_floquet.cpp
   control/test_optimize.cpp
   control/test_thesis_cases.cpp

@@ -73,6 +73,14 @@ json design_json(const io::LoadedScenario& ls, const control::Design& d) {
   j["orbital_rate_radps"] = d.model.orbital_rate_radps();
   j["period_s"] = d.model.period_s();
   j["sigma"] = {d.model.sigma()[0], d.model.sigma()[1], d.model.sigma()[2]};
+  {
+    const Equilibrium& eq = d.model.equilibrium();
+    const Eigen::Vector4d q = eq.q_bo.coeffs();
+    j["equilibrium"] = {{"q_bo", {q[0], q[1], q[2], q[3]}},
+                        {"offset_deg", eq.offset_rad * 180.0 / M_PI},
+                        {"principal_moments_kgm2", {eq.moments_kgm2[0], eq.moments_kgm2[1], eq.moments_kgm2[2]}}};
+    j["K_body"] = matrix_json(control::gain_in_body_axes(d.K, eq.R_be));
+  }
   j["F"] = matrix_json(d.model.F());
   j["G_bar"] = matrix_json(d.model.G_bar());
   j["G_bar_error"] = d.model.G_bar_error();
@@ -102,11 +110,21 @@ void print_design(std::ostream& os, const io::LoadedScenario& ls, const control:
      << "\n";
   os << "orbital rate w_c = " << d.model.orbital_rate_radps() << " rad/s, period " << d.model.period_s()
      << " s; sigma = " << d.model.sigma().transpose() << " (eq. 5.19)\n";
+  const Equilibrium& eq = d.model.equilibrium();
+  if (!eq.is_identity()) {
+    const Eigen::Vector4d q = eq.q_bo.coeffs();
+    os << "equilibrium (principal axes on the orbital axes): q_bo = [" << q[0] << ", " << q[1] << ", " << q[2] << ", "
+       << q[3] << "], " << eq.offset_rad * 180.0 / M_PI << " deg from the body axes; principal moments "
+       << eq.moments_kgm2.transpose() << " kg m^2; the model's state and gains are in these axes\n";
+  }
   print_matrix(os, "F (eq. 5.18) [1/s^2, 1/s]:", d.model.F());
   print_matrix(os, "G-bar lower block (eq. 5.39) [1/(A m^2 s^2)]:", d.model.G_bar().bottomRows<3>());
   os << "  quadrature: " << d.model.G_bar_evaluations() << " field evaluations, error estimate "
      << d.model.G_bar_error() << "\n";
   print_matrix(os, "K on the model state (M~ = -K x, eq. 5.42):", d.K);
+  if (!eq.is_identity())
+    print_matrix(os, "K in body axes (state and moment in body axes, R_be K diag(R_eb, R_eb)):",
+                 control::gain_in_body_axes(d.K, eq.R_be));
   if (d.care) os << "  Riccati residual (relative): " << d.care->residual_rel << "\n";
   os << "eigenvalues of F - G-bar K [1/s]:\n";
   for (int i = 0; i < 6; ++i) os << "  " << d.lti_eigenvalues[i].real() << " + " << d.lti_eigenvalues[i].imag() << "i\n";

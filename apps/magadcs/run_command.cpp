@@ -1,6 +1,7 @@
 // magadcs run / reproduce: the main job (design, Floquet, linear and nonlinear runs, report).
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <mutex>
@@ -27,6 +28,10 @@ std::string verdict_line(const reproduce::CaseRun& r) {
     const auto& s = r.nonlinear->result.summary;
     if (s.settling_time_s) os << " (settled at " << *s.settling_time_s / 3600.0 << " h)";
     os << ", peak moment " << s.peak_moment_norm_Am2 << " A m^2";
+    if (r.design && !r.design->model.equilibrium().is_identity())
+      os << "; equilibrium " << r.design->model.equilibrium().offset_rad * 180.0 / M_PI
+         << " deg from the body axes, final error " << s.final_error_rad * 180.0 / M_PI << " deg from it, "
+         << s.final_body_error_rad * 180.0 / M_PI << " deg of the body axes";
   }
   if (!r.thesis_verdict.empty()) os << (r.agrees_with_thesis ? "  [agrees with thesis]" : "  [DIFFERS: " + r.note + "]");
   return os.str();
@@ -134,7 +139,7 @@ std::function<int()> add_reproduce_command(CLI::App& app) {
       const auto moment_run = [&](double days, double output_step_s) {
         sc.duration_s = days * 86400.0;
         sc.output_step_s = output_step_s;
-        return sim::simulate(sc, *control::make_controller(spec, d.K_quaternion));
+        return sim::simulate(sc, *control::make_controller(spec, d));
       };
       extras.push_back({"long_moment", "Figure 6.9: moment of the gravity-gradient LQR (sec. 6.3.2) over 7 days",
                         moment_run(7.0, 120.0)});

@@ -89,16 +89,32 @@ Design design(const sim::Scenario& sc, const DesignSpec& spec) {
   return d;
 }
 
-std::unique_ptr<Controller> make_controller(const DesignSpec& spec, const Mat36& K_quaternion) {
+std::unique_ptr<Controller> make_controller(const DesignSpec& spec, const Mat36& K_quaternion,
+                                            const Equilibrium& eq) {
+  std::unique_ptr<Controller> c;
   switch (spec.kind) {
     case LawKind::none:
-      return std::make_unique<NoControl>();
+      return std::make_unique<NoControl>();  // zero in every frame
     case LawKind::pd:
-      return std::make_unique<PdController>(spec.Kp, spec.Kd, spec.law, spec.sample_period_s);
+      c = std::make_unique<PdController>(spec.Kp, spec.Kd, spec.law, spec.sample_period_s);
+      break;
     case LawKind::lqr:
-      return std::make_unique<LqrController>(K_quaternion, spec.law, spec.sample_period_s);
+      c = std::make_unique<LqrController>(K_quaternion, spec.law, spec.sample_period_s);
+      break;
   }
-  return std::make_unique<NoControl>();
+  if (!c) return std::make_unique<NoControl>();
+  return make_in_frame(std::move(c), eq.R_be);
+}
+
+std::unique_ptr<Controller> make_controller(const DesignSpec& spec, const Design& d) {
+  return make_controller(spec, d.K_quaternion, d.model.equilibrium());
+}
+
+Mat36 gain_in_body_axes(const Mat36& K, const Eigen::Matrix3d& R_be) {
+  Mat6 T = Mat6::Zero();
+  T.topLeftCorner<3, 3>() = R_be.transpose();
+  T.bottomRightCorner<3, 3>() = R_be.transpose();
+  return R_be * K * T;
 }
 
 sim::Result simulate_linear(const sim::Scenario& sc, const Design& d, LinearKind kind) {
@@ -147,13 +163,15 @@ sim::Result simulate_linear(const sim::Scenario& sc, const Design& d, LinearKind
     s.B_orbit_T = ref.B_orbit_T(t);
     s.B_body_T = R_bo * s.B_orbit_T;
     // M~ = -K x (eq. 5.49) mapped with the reference field (eq. 5.50), as the linear model has it
+    // (in e axes, where the reference field is B_orbit, then turned into body axes)
     const Eigen::Vector3d u = -(d.K * x);
     const Eigen::Vector3d& B = s.B_orbit_T;
-    s.M_cmd_Am2 = m.options().law == MomentLaw::mapping ? moment_from_mapping(u, B) : moment_from_torque(u, B);
+    s.M_cmd_Am2 = m.equilibrium().R_be *
+                  (m.options().law == MomentLaw::mapping ? moment_from_mapping(u, B) : moment_from_torque(u, B));
     s.M_applied_Am2 = s.M_cmd_Am2;
-    s.torque_mag_Nm = magnetic_torque(s.M_applied_Am2, B);
+    s.torque_mag_Nm = magnetic_torque(s.M_applied_Am2, m.equilibrium().R_be * B);  // the reference field
     s.torque_gg_Nm = gravity_gradient_torque(I, R_bo.col(2), wc * wc);
-    s.pointing_error_rad = s.q_bo.angle_rad();
+    sim::set_pointing_errors(s, m.equilibrium());
     res.history.push_back(s);
     if (sc.settling.angle_rad > 0.0) {
       if (s.pointing_error_rad < sc.settling.angle_rad && s.w_bo_radps.norm() < sc.settling.rate_radps) {

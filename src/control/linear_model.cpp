@@ -69,22 +69,16 @@ Mat6 linear_F(double I1, double I2, double I3, double wc) {
 }
 
 LinearModel::LinearModel(const sim::Scenario& sc, const LinearModelOptions& opt)
-    : opt_(opt), ref_(sc), I_inv_(sc.spacecraft.inertia.inverse()) {
+    : opt_(opt), ref_(sc), eq_(sim::equilibrium(sc)), q_eb_(eq_.q_bo.conjugate()) {
   require(opt.orbits >= 1, "orbits must be >= 1 (got " + std::to_string(opt.orbits) + ")");
   require(std::isfinite(opt.t0_s), "t0_s is not finite");
   require(std::isfinite(opt.gbar_rtol) && opt.gbar_rtol > 0.0, "gbar_rtol must be positive");
-  const Eigen::Matrix3d& I = sc.spacecraft.inertia.matrix();
-  const double offdiag = std::max({std::abs(I(0, 1)), std::abs(I(0, 2)), std::abs(I(1, 2))});
-  if (offdiag > 1e-12 * I.trace()) {
-    std::ostringstream os;
-    os << "linear model: the inertia has products of inertia (largest " << offdiag
-       << " kg m^2); the linearisation of sec. 5.1.3 (eq. 5.18) is about orbit pointing with the "
-          "principal axes along the orbital axes, which is not an equilibrium otherwise";
-    throw Error(os.str());
-  }
+  // the principal moments in e (attitude/equilibrium.hpp): the body of eq. 5.18 is e
+  const Eigen::Vector3d& J = eq_.moments_kgm2;
+  I_inv_ = J.cwiseInverse().asDiagonal();
   wc_ = ref_.orbital_rate_radps();
-  F_ = linear_F(I(0, 0), I(1, 1), I(2, 2), wc_);
-  sigma_ = {(I(1, 1) - I(2, 2)) / I(0, 0), (I(2, 2) - I(0, 0)) / I(1, 1), (I(0, 0) - I(1, 1)) / I(2, 2)};
+  F_ = linear_F(J[0], J[1], J[2], wc_);
+  sigma_ = {(J[1] - J[2]) / J[0], (J[2] - J[0]) / J[1], (J[0] - J[1]) / J[2]};
 
   // G-bar (eq. 5.39): composite Gauss-Legendre (15 points per panel), panels doubled until
   // two estimates agree. The field is smooth along the orbit, so this converges fast; the
@@ -145,8 +139,10 @@ InputMatrixFn LinearModel::input_fn() const {
   return [this](double t) { return G(t); };
 }
 
-Vec6 LinearModel::state_of(const Quaternion& q_bo, const Eigen::Vector3d& w_bo) const {
-  const Quaternion q = q_bo.normalized().canonical();
+Vec6 LinearModel::state_of(const Quaternion& q_bo_in, const Eigen::Vector3d& w_bo_in) const {
+  // of the e frame: q_eo = q_eb q_bo, w_eo = R_eb w_bo
+  const Quaternion q = eq_.is_identity() ? q_bo_in.normalized().canonical() : (q_eb_ * q_bo_in.normalized()).canonical();
+  const Eigen::Vector3d w_bo = eq_.is_identity() ? w_bo_in : Eigen::Vector3d(eq_.R_be.transpose() * w_bo_in);
   Vec6 x;
   if (opt_.form == StateForm::quaternion) {
     x.head<3>() = q.vec();
@@ -167,6 +163,10 @@ void LinearModel::attitude_of(const Vec6& x, Quaternion& q_bo, Eigen::Vector3d& 
   } else {
     q_bo = Quaternion::from_matrix(matrix_from_euler123(x.head<3>())).canonical();
     w_bo = x.tail<3>();
+  }
+  if (!eq_.is_identity()) {  // e -> body: q_bo = q_be q_eo, w_bo = R_be w_eo
+    q_bo = (eq_.q_bo * q_bo).normalized();
+    w_bo = eq_.R_be * w_bo;
   }
 }
 

@@ -30,7 +30,7 @@ void write_history_csv(std::ostream& o, const sim::Result& r) {
        "w1_bo_radps,w2_bo_radps,w3_bo_radps,w1_bi_radps,w2_bi_radps,w3_bi_radps,"
        "B1_body_nT,B2_body_nT,B3_body_nT,B1_orbit_nT,B2_orbit_nT,B3_orbit_nT,"
        "M1_cmd_Am2,M2_cmd_Am2,M3_cmd_Am2,M1_Am2,M2_Am2,M3_Am2,"
-       "g1_gg_Nm,g2_gg_Nm,g3_gg_Nm,g1_mag_Nm,g2_mag_Nm,g3_mag_Nm,pointing_error_deg\n";
+       "g1_gg_Nm,g2_gg_Nm,g3_gg_Nm,g1_mag_Nm,g2_mag_Nm,g3_mag_Nm,pointing_error_deg,body_axes_error_deg\n";
   for (const auto& s : r.history) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.6f", s.t_s);
@@ -47,6 +47,7 @@ void write_history_csv(std::ostream& o, const sim::Result& r) {
     put3(o, s.torque_gg_Nm);
     put3(o, s.torque_mag_Nm);
     put(o, s.pointing_error_rad * kRad2Deg);
+    put(o, s.body_error_rad * kRad2Deg);
     o << "\n";
   }
 }
@@ -59,7 +60,15 @@ std::string summary_json(const sim::Scenario& sc, const sim::Result& r, const st
   j["controller"] = controller;
   j["duration_s"] = s.final_time_s;
   j["stopped_by_settling"] = s.stopped_by_event;
+  // from the equilibrium the controller holds, and of the body axes from the orbital axes
+  // (the same for a diagonal inertia; attitude/equilibrium.hpp)
   j["final_pointing_error_deg"] = s.final_error_rad * kRad2Deg;
+  j["final_body_axes_error_deg"] = s.final_body_error_rad * kRad2Deg;
+  {
+    const Equilibrium eq = sim::equilibrium(sc);
+    j["equilibrium_q_bo"] = {eq.q_bo.coeffs()[0], eq.q_bo.coeffs()[1], eq.q_bo.coeffs()[2], eq.q_bo.coeffs()[3]};
+    j["equilibrium_offset_deg"] = eq.offset_rad * kRad2Deg;
+  }
   j["final_rate_bo_degps"] = s.final_rate_radps * kRad2Deg;
   if (s.settling_time_s) {
     j["settling_time_s"] = *s.settling_time_s;

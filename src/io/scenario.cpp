@@ -358,7 +358,17 @@ LoadedScenario parse_scenario(const std::string& text, const std::string& source
   {
     const YAML::Node a = root["attitude"];
     if (a.IsDefined()) {
-      rd.keys(a, "attitude", {"q_bo", "w_radps", "w_degps", "w_frame"});
+      rd.keys(a, "attitude", {"q_bo", "w_radps", "w_degps", "w_frame", "target_q_bo"});
+      if (a["target_q_bo"].IsDefined()) {
+        const Eigen::Vector4d q = rd.vector(a["target_q_bo"], "attitude.target_q_bo", 4);
+        if (!(q.norm() > 1e-12)) rd.fail(a["target_q_bo"], "attitude.target_q_bo", "the quaternion is zero");
+        sc.q_bo_target = Quaternion(q).normalized();
+        try {
+          (void)sim::equilibrium(sc);
+        } catch (const Error& e) {
+          rd.fail(a["target_q_bo"], "attitude.target_q_bo", e.what());
+        }
+      }
       if (a["q_bo"].IsDefined()) {
         const Eigen::Vector4d q = rd.vector(a["q_bo"], "attitude.q_bo", 4);
         if (!(q.norm() > 1e-12)) rd.fail(a["q_bo"], "attitude.q_bo", "the quaternion is zero");
@@ -444,7 +454,7 @@ LoadedScenario parse_scenario(const std::string& text, const std::string& source
       quick.floquet_check = false;
       Kq = control::design(sc, quick).K_quaternion;
     }
-    out.controller = control::make_controller(out.design, Kq);
+    out.controller = control::make_controller(out.design, Kq, sim::equilibrium(sc));
   } catch (const Error& e) {
     rd.fail(root["controller"], "controller", e.what());
   }

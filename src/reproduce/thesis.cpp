@@ -318,7 +318,7 @@ CaseRun run_common(CaseRun run, const RunOptions& opt) {
   if (opt.duration_orbits) run.scenario.duration_s = *opt.duration_orbits * T;
   run.design = control::design(run.scenario, run.spec);
   if (opt.nonlinear) {
-    RunOutcome o{sim::simulate(run.scenario, *control::make_controller(run.spec, run.design->K_quaternion)), {}};
+    RunOutcome o{sim::simulate(run.scenario, *control::make_controller(run.spec, *run.design)), {}};
     o.verdict = classify(o.result, T);
     run.nonlinear = std::move(o);
   }

@@ -539,7 +539,7 @@ void validate(const Scenario& sc) {
   orbit::validate(orbit::to_elements(sc.orbit0, sc.mu));
 }
 
-Sample make_sample(double t, const Eval& e) {
+Sample make_sample(double t, const Eval& e, const Equilibrium& eq) {
   Sample s;
   s.t_s = t;
   s.q_bo = e.q_bo;
@@ -553,14 +553,28 @@ Sample make_sample(double t, const Eval& e) {
   s.M_applied_Am2 = e.M_app;
   s.torque_gg_Nm = e.g_gg;
   s.torque_mag_Nm = e.g_mag;
-  s.pointing_error_rad = e.q_bo.angle_rad();
+  set_pointing_errors(s, eq);
   return s;
 }
 
 }  // namespace
 
+Equilibrium equilibrium(const Scenario& sc) {
+  if (!sc.q_bo_target) return orbit_pointing_equilibrium(sc.spacecraft.inertia);
+  const double a = orbit::to_elements(sc.orbit0, sc.mu).a_m;
+  return commanded_equilibrium(sc.spacecraft.inertia, *sc.q_bo_target, std::sqrt(sc.mu / (a * a * a)), 1e-3,
+                               "target attitude q_bo");
+}
+
+void set_pointing_errors(Sample& s, const Equilibrium& eq) {
+  s.body_error_rad = s.q_bo.angle_rad();
+  // q_eo = q_eb q_bo (R_eo = R_eb R_bo): the attitude of the equilibrium frame's body
+  s.pointing_error_rad = eq.is_identity() ? s.body_error_rad : (eq.q_bo.conjugate() * s.q_bo).angle_rad();
+}
+
 Result simulate(const Scenario& sc, const control::Controller& controller) {
   validate(sc);
+  const Equilibrium eq = equilibrium(sc);
   const auto wall0 = std::chrono::steady_clock::now();
   std::unique_ptr<control::Controller> ctrl = controller.clone();
   ctrl->reset();
@@ -606,7 +620,7 @@ Result simulate(const Scenario& sc, const control::Controller& controller) {
   auto record = [&](double tt) {
     Eval e;
     plant.evaluate(tt, x, e);
-    res.history.push_back(make_sample(tt, e));
+    res.history.push_back(make_sample(tt, e, eq));
     const Sample& s = res.history.back();
     const double ok_angle = sc.settling.angle_rad;
     if (ok_angle > 0.0) {
@@ -701,6 +715,7 @@ void summarise_history(Result& res) {
   const Sample& last = res.history.back();
   sum.final_time_s = last.t_s;
   sum.final_error_rad = last.pointing_error_rad;
+  sum.final_body_error_rad = last.body_error_rad;
   sum.final_rate_radps = last.w_bo_radps.norm();
   double sq = 0.0;
   for (std::size_t i = 0; i < res.history.size(); ++i) {

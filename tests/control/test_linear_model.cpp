@@ -103,7 +103,7 @@ TEST(LinearModel, AgreesWithNonlinearNearEquilibrium) {
     spec.Kp = 0.5 * Eigen::Matrix3d::Identity();
     spec.Kd = 50.0 * Eigen::Matrix3d::Identity();
     const Design d = design(sc, spec);
-    const sim::Result nl = sim::simulate(sc, *make_controller(spec, d.K_quaternion));
+    const sim::Result nl = sim::simulate(sc, *make_controller(spec, d));
     const sim::Result lin = simulate_linear(sc, d, LinearKind::ltv);
     ASSERT_EQ(nl.history.size(), lin.history.size());
     double amp = 0, diff = 0;
@@ -133,16 +133,16 @@ TEST(LinearModel, AgreesWithNonlinearNearEquilibrium) {
 
 TEST(LinearModel, RejectsBadInput) {
   sim::Scenario sc = scenario(51.6);
-  Eigen::Matrix3d I;
-  I << 1.0, 0.1, 0.0, 0.1, 1.4, 0.0, 0.0, 0.0, 0.6;
-  sim::Scenario full = sc;
-  full.spacecraft.inertia = Inertia(I);
+  // a commanded attitude that is no equilibrium (30 deg of pitch): the torque it needs is named
+  sim::Scenario off = sc;
+  off.q_bo_target = Quaternion::from_axis_angle(Eigen::Vector3d::UnitY(), 30.0 * kDeg);
   EXPECT_THROW(
       {
         try {
-          LinearModel m(full);
+          LinearModel m(off);
         } catch (const Error& e) {
-          EXPECT_NE(std::string(e.what()).find("products of inertia"), std::string::npos) << e.what();
+          EXPECT_NE(std::string(e.what()).find("not an equilibrium"), std::string::npos) << e.what();
+          EXPECT_NE(std::string(e.what()).find("N m"), std::string::npos) << e.what();
           throw;
         }
       },

@@ -107,7 +107,7 @@ struct LqrCase {
 TEST(Robustness, WellDampedLqrHasAPositiveCaptureAngle) {
   const LqrCase c(3.0);  // short enough that large errors do not settle in time: a real bracket
   ASSERT_TRUE(c.d.floquet.stable) << "spectral radius " << c.d.floquet.spectral_radius;
-  const std::unique_ptr<Controller> k = make_controller(c.spec, c.d.K_quaternion);
+  const std::unique_ptr<Controller> k = make_controller(c.spec, c.d);
   RobustnessOptions o;
   o.threshold_rad = 1.0 * kDeg;
   o.resolution_rad = 10.0 * kDeg;

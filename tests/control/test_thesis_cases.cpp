@@ -253,7 +253,7 @@ Series moment_series(double days, double output_step_s) {
   control::DesignSpec spec = case_spec(c, control::Conventions::physical);
   spec.floquet_check = false;
   const control::Design d = control::design(sc, spec);
-  const sim::Result r = sim::simulate(sc, *control::make_controller(spec, d.K_quaternion));
+  const sim::Result r = sim::simulate(sc, *control::make_controller(spec, d));
   Series s;
   for (const sim::Sample& x : r.history)
     if (x.t_s >= 86400.0) s.t.push_back(x.t_s), s.m.push_back(x.M_applied_Am2.norm());

@@ -151,6 +151,22 @@ TEST(Scenario, OutOfRangeValues) {
                "finite");
 }
 
+// attitude.target_q_bo: a principal equilibrium given to 4 digits loads (the long axis y on the
+// orbit normal, 90 deg about o1); one the gravity-gradient and gyroscopic torques cannot hold is
+// an error naming the line, the key and the torque; a zero quaternion too.
+TEST(Scenario, TargetAttitude) {
+  const LoadedScenario ls =
+      parse_scenario(edit("  w_radps: [0, 0, 0]", "  w_radps: [0, 0, 0]\n  target_q_bo: [0.7071, 0, 0, 0.7071]"), "s.yaml");
+  ASSERT_TRUE(ls.scenario.q_bo_target.has_value());
+  EXPECT_NEAR(sim::equilibrium(ls.scenario).offset_rad, M_PI / 2, 1e-12);
+  expect_error(edit("  w_radps: [0, 0, 0]", "  w_radps: [0, 0, 0]\n  target_q_bo: [0.2, 0, 0, 0.98]"), 12,
+               "attitude.target_q_bo", "not an equilibrium");
+  expect_error(edit("  w_radps: [0, 0, 0]", "  w_radps: [0, 0, 0]\n  target_q_bo: [0.2, 0, 0, 0.98]"), 12,
+               "attitude.target_q_bo", "N m");
+  expect_error(edit("  w_radps: [0, 0, 0]", "  w_radps: [0, 0, 0]\n  target_q_bo: [0, 0, 0, 0]"), 12,
+               "attitude.target_q_bo", "zero");
+}
+
 TEST(Scenario, MissingFileIsAnError) { EXPECT_THROW((void)load_scenario("/nonexistent/s.yaml"), Error); }
 
 }  // namespace

@@ -39,6 +39,34 @@ class Controller {
   [[nodiscard]] virtual std::unique_ptr<Controller> clone() const = 0;
 };
 
+// A controller designed for the equilibrium frame e (attitude/equilibrium.hpp) run on the body:
+// the measurement is turned into e (q_eo = q_eb q_bo, vectors by R_eb = R_be^T) and the
+// command back into body axes (M_b = R_be M_e). The moment laws are rotation-equivariant
+// (M~ x B, B x g), so mapping in either frame is the same. For the identity the inner
+// controller is used as it is (make_in_frame returns it).
+class InEquilibriumFrame final : public Controller {
+ public:
+  InEquilibriumFrame(std::unique_ptr<Controller> inner, const Eigen::Matrix3d& R_be);
+  [[nodiscard]] std::string name() const override { return inner_->name(); }
+  Eigen::Vector3d command(const Measurement& m) override;
+  [[nodiscard]] double sample_period_s() const override { return inner_->sample_period_s(); }
+  [[nodiscard]] bool needs_field_rate() const override { return inner_->needs_field_rate(); }
+  void reset() override { inner_->reset(); }
+  [[nodiscard]] std::unique_ptr<Controller> clone() const override {
+    return std::make_unique<InEquilibriumFrame>(inner_->clone(), R_be_);
+  }
+  [[nodiscard]] const Controller& inner() const { return *inner_; }
+  [[nodiscard]] const Eigen::Matrix3d& R_be() const { return R_be_; }
+
+ private:
+  std::unique_ptr<Controller> inner_;
+  Eigen::Matrix3d R_be_;
+  Quaternion q_eb_;
+};
+
+// inner itself when R_be is the identity, else inner wrapped in InEquilibriumFrame.
+std::unique_ptr<Controller> make_in_frame(std::unique_ptr<Controller> inner, const Eigen::Matrix3d& R_be);
+
 // No control: zero moment.
 class NoControl final : public Controller {
  public:

@@ -67,8 +67,18 @@ Design design(const sim::Scenario& sc, const DesignSpec& spec);
 double quaternion_gain_factor(StateForm form);
 
 // The nonlinear-loop controller of a design: none, P-D (PdController with the spec's gains) or
-// LQR (LqrController with the gain on the quaternion state, Design::K_quaternion).
-std::unique_ptr<Controller> make_controller(const DesignSpec& spec, const Mat36& K_quaternion);
+// LQR (LqrController with the gain on the quaternion state, Design::K_quaternion), acting in
+// the equilibrium frame eq (InEquilibriumFrame unless eq is the identity): gains and weights
+// are those of the e axes, roll, pitch and yaw about the orbital axes at equilibrium.
+std::unique_ptr<Controller> make_controller(const DesignSpec& spec, const Mat36& K_quaternion,
+                                            const Equilibrium& eq);
+// The same with the design's gain and equilibrium.
+std::unique_ptr<Controller> make_controller(const DesignSpec& spec, const Design& d);
+
+// A gain on the e frame's state [q_e; q_e-dot] (moment in e axes) as one on the same state
+// expressed in body axes (moment in body axes): R_be K diag(R_eb, R_eb). Small-angle vectors
+// turn as vectors, so the body-axes gain is what the loop applies near equilibrium.
+Mat36 gain_in_body_axes(const Mat36& K, const Eigen::Matrix3d& R_be);
 
 enum class LinearKind {
   lti,  // x' = (F - G-bar K) x

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "magadcs/attitude/dynamics.hpp"
+#include "magadcs/attitude/equilibrium.hpp"
 #include "magadcs/attitude/quaternion.hpp"
 #include "magadcs/control/actuation.hpp"
 #include "magadcs/control/controller.hpp"
@@ -82,6 +83,11 @@ struct Scenario {
   bool gravity_gradient = true;  // the gravity-gradient torque (off for torque-free checks)
   FieldSource field;
   Quaternion q_bo0;
+  // The attitude the controller holds (body relative to orbital frame): empty for the
+  // orbit-pointing equilibrium nearest the body axes (the principal axes on the orbital axes;
+  // the identity for a diagonal inertia, eq. 5.6-5.7); else a commanded attitude, which must be
+  // one of the principal equilibria to 1e-3 rad (attitude/equilibrium.hpp).
+  std::optional<Quaternion> q_bo_target;
   Eigen::Vector3d w0_radps = Eigen::Vector3d::Zero();
   RateFrame w0_frame = RateFrame::body_orbit;
   IntegratorOptions integrator;
@@ -103,11 +109,13 @@ struct Sample {
   Eigen::Vector3d M_applied_Am2 = Eigen::Vector3d::Zero();  // after limits, without the residual dipole
   Eigen::Vector3d torque_gg_Nm = Eigen::Vector3d::Zero();
   Eigen::Vector3d torque_mag_Nm = Eigen::Vector3d::Zero();
-  double pointing_error_rad = 0.0;  // rotation angle of q_bo
+  double pointing_error_rad = 0.0;  // rotation angle from the equilibrium (equilibrium(sc)) to q_bo
+  double body_error_rad = 0.0;      // rotation angle of q_bo: the body axes from the orbital axes
 };
 
 struct Summary {
-  double final_error_rad = 0.0;
+  double final_error_rad = 0.0;       // from the equilibrium (Sample::pointing_error_rad)
+  double final_body_error_rad = 0.0;  // of the body axes from the orbital axes (Sample::body_error_rad)
   double final_rate_radps = 0.0;
   std::optional<double> settling_time_s;
   Eigen::Vector3d peak_moment_Am2 = Eigen::Vector3d::Zero();  // per axis, applied
@@ -127,6 +135,14 @@ struct Result {
   std::vector<Sample> history;
   Summary summary;
 };
+
+// The equilibrium the scenario's controller holds and its runs are judged against: the
+// commanded one (q_bo_target, on the circular orbit of orbit0's mean motion) or the
+// orbit-pointing one nearest the body axes. Throws Error for a target that is no equilibrium.
+Equilibrium equilibrium(const Scenario& sc);
+
+// The pointing errors of a sample at attitude q_bo: from the equilibrium, and of the body axes.
+void set_pointing_errors(Sample& s, const Equilibrium& eq);
 
 // Validates the scenario (throws Error naming the field) and runs it with the controller
 // (cloned, so the caller's stays untouched).
