@@ -27,6 +27,7 @@ add_library(magadcs
   control/controller.cpp
   control/pd.cpp
   control/riccati.cpp
+  control/periodic_riccati.cpp
   control/linear_model.cpp
   control/lqr.cpp
   control/design.cpp

@@ -21,6 +21,7 @@ add_executable(magadcs_tests
   io/test_scenario.cpp
   control/test_control.cpp
   control/test_riccati.cpp
+  control/test_periodic_riccati.cpp
   control/test_linear_model.cpp
   control/test_full_inertia.cpp
   control/test_floquet.cpp
