@@ -11,6 +11,13 @@ Usage:
   care_reference.py --solve       reads {"systems": [{"name", "A", "B", "Q", "R"}, ...]} from stdin,
                                   writes the same list with "S" added (JSON, stdout)
 
+In --solve mode "S" is scipy's solution refined by Newton's method with the residual in extended
+precision (refine_extended below): scipy's ordered QZ on the unbalanced thesis-scale F (a unit
+block beside 1e-6 entries) can leave a relative residual of 1e-10 or more, i.e. an S good to
+rather less than the C++ tests' 1e-8 could resolve. Also written: "S_scipy" (unrefined),
+"scipy_residual_rel" (its residual, float64), "residual_rel" (the refined S's, 40 digits),
+"scipy_vs_refined" (||S_scipy - S||_F / ||S||_F), "refine_steps", "condition" (of S).
+
 The random systems are generated deterministically (numpy's PCG64, fixed seed), so every run
 writes the same set. Each is checked to be stabilisable and detectable (PBH test on the modes of
 A with Re >= 0) and well enough conditioned that two backward-stable solvers must agree far
@@ -20,6 +27,7 @@ epsilon below 1e-11); a draw that fails is replaced by the next one.
 import json
 import sys
 
+import mpmath
 import numpy as np
 import scipy
 import scipy.linalg as sla
@@ -63,6 +71,50 @@ def residual_rel(A, B, Q, R, S):
 def solve(A, B, Q, R):
     S = sla.solve_continuous_are(A, B, Q, R)
     return 0.5 * (S + S.T)
+
+
+def refine_extended(A, B, Q, R, S, dps=40, max_steps=6):
+    """Newton (Kleinman) refinement of S in correction form: the residual
+    Res = A^T S + S A - S G S + Q is computed with mpmath at `dps` digits from the float64 data
+    taken exactly (and S kept at that precision), the correction D of (A - G S)^T D + D (A - G S)
+    = -Res is solved in float64 (scipy's Bartels-Stewart), S <- S + D. Mixed-precision iterative
+    refinement: each step multiplies the error by about cond(Lyapunov) eps < 1, down to the
+    precision of the residual, so S ends correct to its float64 rounding (the final round-off,
+    1.1e-16 relative) unless the CARE is so ill-conditioned that no float64 method could do better.
+    Returns S (float64, symmetrised), the relative residual of that float64 S at `dps` digits,
+    and the steps taken."""
+    mpmath.mp.dps = dps
+    n = A.shape[0]
+    mA, mB, mQ, mR = (mpmath.matrix(M.tolist()) for M in (A, B, Q, R))
+    mG = mB * mpmath.inverse(mR) * mB.T
+    mS = mpmath.matrix(S.tolist())
+
+    def residual(mS):
+        AtS = mA.T * mS
+        SGS = mS * mG * mS
+        res = AtS + AtS.T - SGS + mQ
+        den = 2 * mpmath.mnorm(AtS, "f") + mpmath.mnorm(SGS, "f") + mpmath.mnorm(mQ, "f")
+        return res, mpmath.mnorm(res, "f") / den
+
+    res, rel = residual(mS)
+    G = np.array((mG).tolist(), dtype=float)
+    steps = 0
+    while steps < max_steps and rel > mpmath.mpf(10) ** (-(dps - 5)):
+        Sf = np.array(mS.tolist(), dtype=float)
+        Acl = A - G @ Sf
+        D = sla.solve_continuous_lyapunov(Acl.T, -np.array(res.tolist(), dtype=float))
+        D = 0.5 * (D + D.T)
+        mS_new = mS + mpmath.matrix(D.tolist())
+        res_new, rel_new = residual(mS_new)
+        if not rel_new < rel:
+            break
+        mS, res, rel = mS_new, res_new, rel_new
+        steps += 1
+        if np.linalg.norm(D) <= 1e-3 * EPS * np.linalg.norm(Sf):
+            break  # the correction no longer shows in float64
+    Sf = np.array(mS.tolist(), dtype=float)
+    Sf = 0.5 * (Sf + Sf.T)
+    return Sf, float(residual(mpmath.matrix(Sf.tolist()))[1]), steps
 
 
 def random_system(rng, n, m, p):
@@ -124,9 +176,14 @@ def main():
         systems = json.load(sys.stdin)["systems"]
         for s in systems:
             A, B, Q, R = (np.array(s[k], dtype=float) for k in ("A", "B", "Q", "R"))
-            S = solve(A, B, Q, R)
+            S0 = solve(A, B, Q, R)
+            S, rel, steps = refine_extended(A, B, Q, R, S0)
             s["S"] = S.tolist()
-            s["scipy_residual_rel"] = residual_rel(A, B, Q, R, S)
+            s["S_scipy"] = S0.tolist()
+            s["scipy_residual_rel"] = residual_rel(A, B, Q, R, S0)
+            s["residual_rel"] = rel
+            s["scipy_vs_refined"] = float(np.linalg.norm(S0 - S) / np.linalg.norm(S))
+            s["refine_steps"] = steps
             s["condition"] = care_condition(A, B, Q, R, S)
     json.dump({"scipy": scipy.__version__, "systems": systems}, sys.stdout)
 
