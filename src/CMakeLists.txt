@@ -30,6 +30,7 @@ add_library(magadcs
   control/periodic_riccati.cpp
   control/linear_model.cpp
   control/lqr.cpp
+  control/periodic_lqr.cpp
   control/design.cpp
   control/floquet.cpp
   control/optimize.cpp

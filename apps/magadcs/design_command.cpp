@@ -66,7 +66,10 @@ json design_json(const io::LoadedScenario& ls, const control::Design& d) {
   json j;
   j["scenario"] = ls.scenario.name;
   j["conventions"] = s.conventions == control::Conventions::thesis ? "thesis" : "physical";
-  j["controller"] = s.kind == control::LawKind::none ? "none" : s.kind == control::LawKind::pd ? "pd" : "lqr";
+  j["controller"] = s.kind == control::LawKind::none   ? "none"
+                    : s.kind == control::LawKind::pd   ? "pd"
+                    : s.kind == control::LawKind::lqr  ? "lqr"
+                                                       : "periodic_lqr";
   j["form"] = form_name(s.form);
   j["law"] = s.law == control::MomentLaw::mapping ? "mapping" : "projection";
   j["orbits"] = s.orbits;
@@ -87,9 +90,19 @@ json design_json(const io::LoadedScenario& ls, const control::Design& d) {
   j["G_bar_evaluations"] = d.model.G_bar_evaluations();
   j["K"] = matrix_json(d.K);
   j["K_quaternion"] = matrix_json(d.K_quaternion);
-  if (s.kind == control::LawKind::lqr) {
+  if (s.kind == control::LawKind::lqr || s.kind == control::LawKind::periodic_lqr) {
     j["Q"] = matrix_json(s.Q);
     j["R"] = matrix_json(s.R);
+  }
+  if (d.periodic) {
+    j["periodic_riccati"] = {{"method", d.periodic->method},
+                             {"intervals", d.periodic->intervals},
+                             {"doublings", d.periodic->doublings},
+                             {"residual", d.periodic->residual},
+                             {"interpolation_error", d.periodic->interpolation_error},
+                             {"spectral_radius", d.periodic->spectral_radius}};
+    j["gain_table"] = {{"t0_s", d.K_table->t0_s()}, {"step_s", d.K_table->step_s()},
+                       {"nodes", d.K_table->nodes().size()}};
   }
   if (d.care) {
     j["riccati"] = {{"S", matrix_json(d.care->S)}, {"residual_rel", d.care->residual_rel}};
@@ -103,7 +116,10 @@ json design_json(const io::LoadedScenario& ls, const control::Design& d) {
 void print_design(std::ostream& os, const io::LoadedScenario& ls, const control::Design& d) {
   const control::DesignSpec& s = ls.design;
   os << "scenario " << ls.scenario.name << ": "
-     << (s.kind == control::LawKind::none ? "no control" : s.kind == control::LawKind::pd ? "P-D" : "LQR")
+     << (s.kind == control::LawKind::none   ? "no control"
+         : s.kind == control::LawKind::pd   ? "P-D"
+         : s.kind == control::LawKind::lqr  ? "LQR"
+                                            : "periodic LQR (sec. 5.1.5)")
      << ", " << form_name(s.form) << " form, "
      << (s.conventions == control::Conventions::thesis ? "thesis conventions (thesis-errata item 6)"
                                                        : "physical conventions")
@@ -121,7 +137,12 @@ void print_design(std::ostream& os, const io::LoadedScenario& ls, const control:
   print_matrix(os, "G-bar lower block (eq. 5.39) [1/(A m^2 s^2)]:", d.model.G_bar().bottomRows<3>());
   os << "  quadrature: " << d.model.G_bar_evaluations() << " field evaluations, error estimate "
      << d.model.G_bar_error() << "\n";
-  print_matrix(os, "K on the model state (M~ = -K x, eq. 5.42):", d.K);
+  if (d.periodic)
+    os << "periodic Riccati equation over " << d.model.span_s() << " s: " << d.periodic->intervals
+       << " intervals, " << d.periodic->doublings << " doublings, residual " << d.periodic->residual
+       << ", interpolation error " << d.periodic->interpolation_error << "; gain table of "
+       << d.K_table->nodes().size() << " nodes every " << d.K_table->step_s() << " s\n";
+  print_matrix(os, d.periodic ? "mean of K(t) on the model state (M~ = -K(t) x):" : "K on the model state (M~ = -K x, eq. 5.42):", d.K);
   if (!eq.is_identity())
     print_matrix(os, "K in body axes (state and moment in body axes, R_be K diag(R_eb, R_eb)):",
                  control::gain_in_body_axes(d.K, eq.R_be));
@@ -154,6 +175,69 @@ void write_atomically(const std::string& path, const std::string& text) {
   std::filesystem::rename(tmp, path);
 }
 
+// magadcs optimize on a P-D scenario: the 18 (or 6 diagonal) gains on the Floquet cost.
+template <class Args>
+int optimize_pd(const Args& a, const io::LoadedScenario& ls) {
+  const control::DesignSpec& s = ls.design;
+  control::DesignSpec quick = s;
+  quick.floquet_check = false;
+  const control::Design d = control::design(ls.scenario, quick);
+  control::PdGainProblem p;
+  p.F = d.model.F();
+  p.G = d.model.input_fn();
+  p.t0_s = d.model.t0_s();
+  p.period_s = d.model.period_s();
+  p.periods = a.orbits;
+  p.Kp0 = s.Kp;
+  p.Kd0 = s.Kd;
+  p.full = a.gains == "full";
+  p.gain_scale = 2.0 / control::quaternion_gain_factor(s.form);  // as control::design
+  control::QOptimizeOptions o;
+  o.max_evaluations = a.max_evaluations;
+  o.initial_step = 0.3;
+  o.xtol_log = 1e-5;
+  o.progress = [](const control::QProgress& g) {
+    if (g.evaluations % 50 == 0)
+      std::cerr << "\roptimize: evaluation " << g.evaluations << ", best cost " << g.best_cost << ", spectral radius "
+                << g.spectral_radius << "      " << std::flush;
+  };
+  const control::PdOptimizeResult r = control::optimize_pd_gains(p, o);
+  std::cerr << "\n";
+  std::cout << "P-D gains, " << (p.full ? "all 18 entries" : "the 6 diagonal entries") << " (sec. 7.3)\n";
+  std::cout << "Floquet cost over " << a.orbits << " orbit" << (a.orbits > 1 ? "s" : "") << "\n";
+  std::cout << "start  cost " << r.cost0 << ", spectral radius " << r.floquet0.spectral_radius << "\n";
+  std::cout << "result cost " << r.cost << ", spectral radius " << r.floquet.spectral_radius << " ("
+            << (r.floquet.stable ? "stable" : "unstable") << "), " << r.evaluations << " evaluations, " << r.stop_reason
+            << "\n";
+  print_matrix(std::cout, "Kp:", r.Kp);
+  print_matrix(std::cout, "Kd:", r.Kd);
+  YAML::Node root = YAML::LoadFile(a.scenario);
+  const auto rows = [](const Eigen::Matrix3d& M) {
+    YAML::Node m(YAML::NodeType::Sequence);
+    for (int i = 0; i < 3; ++i) {
+      YAML::Node row(YAML::NodeType::Sequence);
+      for (int j = 0; j < 3; ++j) row.push_back(M(i, j));
+      row.SetStyle(YAML::EmitterStyle::Flow);
+      m.push_back(row);
+    }
+    return m;
+  };
+  root["controller"]["Kp"] = rows(r.Kp);
+  root["controller"]["Kd"] = rows(r.Kd);
+  if (root["name"].IsDefined()) root["name"] = root["name"].as<std::string>() + "-optimized";
+  YAML::Emitter em;
+  em.SetDoublePrecision(10);
+  em << root;
+  std::ostringstream text;
+  text << "# " << a.scenario << " with P-D gains optimised by magadcs optimize --gains " << a.gains
+       << " (thesis sec. 7.3):\n# cost " << r.cost0 << " -> " << r.cost << ", spectral radius "
+       << r.floquet0.spectral_radius << " -> " << r.floquet.spectral_radius << "\n"
+       << em.c_str() << "\n";
+  write_atomically(a.out, text.str());
+  std::cerr << "wrote " << a.out << "\n";
+  return 0;
+}
+
 }  // namespace
 
 std::function<int()> add_design_command(CLI::App& app) {
@@ -182,8 +266,7 @@ std::function<int()> add_design_command(CLI::App& app) {
       constexpr int kOrbits = 5;
       control::FloquetOptions opt5 = ls.design.floquet;
       opt5.periods = kOrbits;
-      const control::FloquetResult f5 =
-          control::floquet(d.model.F(), d.model.input_fn(), d.K, d.model.t0_s(), d.model.period_s(), opt5);
+      const control::FloquetResult f5 = control::design_floquet(d, opt5);
       const double rho5 = f5.spectral_radius;
       std::cout << "over " << kOrbits << " orbits: spectral radius " << rho5 << " (" << std::pow(rho5, 1.0 / kOrbits)
                 << " per orbit) -> " << (f5.stable ? "STABLE" : "UNSTABLE") << "\n";
@@ -242,9 +325,12 @@ std::function<int()> add_optimize_command(CLI::App& app) {
     int max_evaluations = 2000;
     double peak_moment_limit = std::nan("");  // A m^2; NaN: unconstrained
     int constraint_orbits = 5;
+    std::string gains = "full";
+    int orbits = 1;
   };
   auto a = std::make_shared<Args>();
-  CLI::App* sub = app.add_subcommand("optimize", "Optimise the LQR weight Q for the periodic loop (sec. 5.2.4)");
+  CLI::App* sub = app.add_subcommand(
+      "optimize", "Optimise the LQR weight Q (sec. 5.2.4) or the P-D gains (sec. 7.3) for the periodic loop");
   sub->add_option("scenario", a->scenario, "Scenario file (YAML) with an LQR controller and a diagonal Q")->required();
   sub->add_option("-o,--output", a->out, "Write the scenario with the optimised Q here (ready to simulate)")->required();
   sub->add_option("--method", a->method, "nelder-mead (sum of squared multipliers) or eigenvector (sec. 6.5)")
@@ -260,8 +346,16 @@ std::function<int()> add_optimize_command(CLI::App& app) {
   sub->add_option("--constraint-orbits", a->constraint_orbits,
                   "Orbits of the nonlinear simulation that measures the peak moment")
       ->capture_default_str();
+  sub->add_option("--orbits", a->orbits,
+                  "Orbits in the monodromy of the cost (the field repeats with the orbit only nearly, sec. 5.1.5)")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
+  CLI::Option* gains_opt =
+      sub->add_option("--gains", a->gains, "P-D controllers: full (all 18 entries of Kp, Kd) or diagonal (6)")
+          ->check(CLI::IsMember({"full", "diagonal"}))
+          ->capture_default_str();
   CLI::Option* method_opt = sub->get_option("--method");
-  return [a, limit_opt, method_opt]() -> int {
+  return [a, limit_opt, method_opt, gains_opt]() -> int {
     const bool constrained = limit_opt->count() > 0;
     if (constrained) {
       if (!std::isfinite(a->peak_moment_limit) || a->peak_moment_limit <= 0.0)
@@ -275,8 +369,15 @@ std::function<int()> add_optimize_command(CLI::App& app) {
     }
     io::LoadedScenario ls = io::load_scenario(a->scenario);
     const control::DesignSpec& s = ls.design;
+    if (s.kind == control::LawKind::pd) {
+      if (constrained) throw Error("--peak-moment-limit-Am2: the constrained search is for LQR weights (type lqr)");
+      if (method_opt->count() > 0 && a->method != "nelder-mead")
+        throw Error("--method " + a->method + ": P-D gains are searched by Nelder-Mead");
+      return optimize_pd(*a, ls);
+    }
+    if (gains_opt->count() > 0) throw Error("--gains: for a P-D controller (type pd) only");
     if (s.kind != control::LawKind::lqr || s.K)
-      throw Error(a->scenario + ": controller: optimize needs type lqr with a weight Q (not given gains K)");
+      throw Error(a->scenario + ": controller: optimize needs type lqr with a weight Q (not given gains K), or type pd");
     if (!s.Q.isDiagonal(0.0)) throw Error(a->scenario + ": controller.Q: optimize works on a diagonal Q");
     control::DesignSpec quick = s;
     quick.floquet_check = false;
@@ -289,6 +390,7 @@ std::function<int()> add_optimize_command(CLI::App& app) {
     p.q0_diag = s.Q.diagonal();
     p.t0_s = d.model.t0_s();
     p.period_s = d.model.period_s();
+    p.periods = a->orbits;
     auto progress = [](const control::QProgress& g) {
       if (g.evaluations % 20 == 0)
         std::cerr << "\roptimize: evaluation " << g.evaluations << ", best cost " << g.best_cost
@@ -303,11 +405,10 @@ std::function<int()> add_optimize_command(CLI::App& app) {
       csc.duration_s = a->constraint_orbits * d.model.period_s();
       csc.settling.stop = false;
       const double to_q = control::quaternion_gain_factor(s.form);
-      const control::MomentLaw law = s.law;
-      const double period = s.sample_period_s;
-      const control::GainConstraintFn peak = [csc, to_q, law, period](const control::Mat36& K) {
-        const control::LqrController c(to_q * K, law, period);
-        return sim::simulate(csc, c).summary.peak_moment_norm_Am2;
+      const control::DesignSpec spec = s;
+      const Equilibrium eq = d.model.equilibrium();
+      const control::GainConstraintFn peak = [csc, to_q, spec, eq](const control::Mat36& K) {
+        return sim::simulate(csc, *control::make_controller(spec, to_q * K, eq)).summary.peak_moment_norm_Am2;
       };
       control::QOptimizeOptions o;
       o.max_evaluations = a->max_evaluations;

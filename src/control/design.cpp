@@ -2,6 +2,7 @@
 #include "magadcs/control/design.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <array>
 #include <boost/numeric/odeint.hpp>
 #include <chrono>
@@ -81,12 +82,55 @@ Design design(const sim::Scenario& sc, const DesignSpec& spec) {
       }
       break;
     }
+    case LawKind::periodic_lqr: {
+      require(!spec.K, "a periodic LQR is designed from Q and R, not given gains K");
+      require(std::isfinite(spec.gain_step_s) && spec.gain_step_s > 0.0, "gain_step_s must be positive");
+      const LinearModel& m = d.model;
+      // -P' = F^T P + P F - P G(t) R^-1 G(t)^T P + Q over the span (eq. 5.43 with S-dot kept)
+      PeriodicRiccatiResult pr = solve_periodic_riccati([&m](double) { return Eigen::MatrixXd(m.F()); },
+                                                        [&m](double t) { return Eigen::MatrixXd(m.G(t)); }, spec.Q,
+                                                        spec.R, m.t0_s(), m.span_s());
+      pr.B_fn = nullptr;  // it captured the model by reference; the Design may move
+      const int n = std::max(8, static_cast<int>(std::ceil(m.span_s() / spec.gain_step_s)));
+      const double h = m.span_s() / n;
+      std::vector<GainTable::Gain> K(static_cast<std::size_t>(n) + 1);
+      for (int k = 0; k <= n; ++k) {
+        const double t = m.t0_s() + k * h;
+        K[static_cast<std::size_t>(k)] = pr.K_at(t, Eigen::MatrixXd(m.G(t)));  // R^-1 G(t)^T P(t)
+      }
+      d.K_table = std::make_shared<GainTable>(m.t0_s(), h, std::move(K));
+      d.K_table_quaternion = std::make_shared<GainTable>(d.K_table->scaled(to_q));
+      d.K = d.K_table->mean();
+      d.K_quaternion = to_q * d.K;
+      d.periodic = std::make_shared<PeriodicRiccatiResult>(std::move(pr));
+      break;
+    }
   }
   d.A_lti = d.model.F() - d.model.G_bar() * d.K;
   d.lti_eigenvalues = eigenvalues(d.A_lti);
-  if (spec.floquet_check)
-    d.floquet = floquet(d.model.F(), d.model.input_fn(), d.K, d.model.t0_s(), d.model.period_s(), spec.floquet);
+  if (spec.floquet_check) d.floquet = design_floquet(d, spec.floquet);
   return d;
+}
+
+FloquetResult design_floquet(const Design& d, const FloquetOptions& opt) {
+  const LinearModel& m = d.model;
+  if (!d.K_table) return floquet(m.F(), m.input_fn(), d.K, m.t0_s(), m.period_s(), opt);
+  const GainTable& K = *d.K_table;
+  const FloquetResultN r = floquet_general(
+      [&](double t) { return Eigen::MatrixXd(m.F() - m.G(t) * K.at(t)); }, 6, m.t0_s(), m.period_s(), opt);
+  FloquetResult out;
+  out.monodromy = r.monodromy;
+  out.multipliers = r.multipliers;
+  out.eigenvectors = r.eigenvectors;
+  out.spectral_radius = r.spectral_radius;
+  out.stable = r.stable;
+  out.span_s = r.span_s;
+  out.trace_integral = r.trace_integral;
+  out.liouville_rel_error = r.liouville_rel_error;
+  out.steps = r.steps;
+  out.step_s = r.step_s;
+  out.error_estimate = r.error_estimate;
+  return out;
 }
 
 std::unique_ptr<Controller> make_controller(const DesignSpec& spec, const Mat36& K_quaternion,
@@ -101,12 +145,19 @@ std::unique_ptr<Controller> make_controller(const DesignSpec& spec, const Mat36&
     case LawKind::lqr:
       c = std::make_unique<LqrController>(K_quaternion, spec.law, spec.sample_period_s);
       break;
+    case LawKind::periodic_lqr:
+      throw Error("make_controller: a periodic LQR needs its design's gain table (make_controller(spec, design))");
   }
   if (!c) return std::make_unique<NoControl>();
   return make_in_frame(std::move(c), eq.R_be);
 }
 
 std::unique_ptr<Controller> make_controller(const DesignSpec& spec, const Design& d) {
+  if (spec.kind == LawKind::periodic_lqr) {
+    if (!d.K_table_quaternion) throw Error("make_controller: the design has no gain table (not a periodic LQR)");
+    return make_in_frame(std::make_unique<PeriodicLqrController>(d.K_table_quaternion, spec.law, spec.sample_period_s),
+                         d.model.equilibrium().R_be);
+  }
   return make_controller(spec, d.K_quaternion, d.model.equilibrium());
 }
 
@@ -143,7 +194,7 @@ sim::Result simulate_linear(const sim::Scenario& sc, const Design& d, LinearKind
     if (kind == LinearKind::lti)
       out = d.A_lti * x;
     else
-      out = m.F() * x - m.G(t) * (d.K * x);  // eq. 5.48
+      out = m.F() * x - m.G(t) * (d.K_at(t) * x);  // eq. 5.48
   };
 
   sim::Result res;
@@ -164,7 +215,7 @@ sim::Result simulate_linear(const sim::Scenario& sc, const Design& d, LinearKind
     s.B_body_T = R_bo * s.B_orbit_T;
     // M~ = -K x (eq. 5.49) mapped with the reference field (eq. 5.50), as the linear model has it
     // (in e axes, where the reference field is B_orbit, then turned into body axes)
-    const Eigen::Vector3d u = -(d.K * x);
+    const Eigen::Vector3d u = -(d.K_at(t) * x);
     const Eigen::Vector3d& B = s.B_orbit_T;
     s.M_cmd_Am2 = m.equilibrium().R_be *
                   (m.options().law == MomentLaw::mapping ? moment_from_mapping(u, B) : moment_from_torque(u, B));

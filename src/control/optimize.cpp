@@ -86,6 +86,11 @@ class Evaluator {
     } catch (const Error& e) {
       throw Error(std::string(who) + ": the starting Q has no stabilising Riccati solution: " + e.what());
     }
+    return start_gain(K);
+  }
+
+  // The same from a gain: its K sets the sample step.
+  Eval start_gain(const Mat36& K) {
     if (p_.G_sampled) {
       G_ = p_.G_sampled;
     } else {
@@ -105,6 +110,14 @@ class Evaluator {
       e.feasible = false;
       e.cost = infeasible_cost;
     }
+    if (e.cost < best_) best_ = e.cost;
+    return e;
+  }
+
+  // A gain given directly (the P-D search): always feasible.
+  Eval evaluate_k(const Mat36& K) {
+    ++evaluations_;
+    Eval e = evaluate_gain(K);
     if (e.cost < best_) best_ = e.cost;
     return e;
   }
@@ -306,6 +319,13 @@ double multiplier_cost(const FloquetResult& r) {  // sec. 5.2.4: sum |mu_i|^2
   return s;
 }
 
+double per_orbit_cost(const FloquetResult& r, int periods) {
+  if (periods <= 1) return multiplier_cost(r);
+  double s = 0.0;  // the multipliers of the N-orbit monodromy taken to the power 1/N
+  for (int i = 0; i < 6; ++i) s += std::pow(std::abs(r.multipliers(i)), 2.0 / periods);
+  return s;
+}
+
 QOptimizeResult optimize_q_nelder_mead(const QProblem& p, const QOptimizeOptions& opt) {
   return run_nlopt(p, opt, nlopt::LN_NELDERMEAD, nullptr, 0.0, "optimize_q_nelder_mead");
 }
@@ -382,6 +402,154 @@ QOptimizeResult optimize_q_eigenvector(const QProblem& p, const EigenvectorOptio
   res.cost0 = multiplier_cost(res.floquet0);
   res.floquet = final_floquet(p, res.K, opt.final_rk4_tolerance);
   res.cost = multiplier_cost(res.floquet);
+  return res;
+}
+
+namespace {
+
+// The P-D gains of a point of the search: Kp = sp X, Kd = sd Y over the free entries (all 18, or
+// the 6 diagonal ones).
+void pd_of(const PdGainProblem& p, const double* x, double sp, double sd, Eigen::Matrix3d& Kp, Eigen::Matrix3d& Kd) {
+  Kp = p.full ? Eigen::Matrix3d::Zero() : Eigen::Matrix3d(p.Kp0);
+  Kd = p.full ? Eigen::Matrix3d::Zero() : Eigen::Matrix3d(p.Kd0);
+  int k = 0;
+  if (p.full) {
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) Kp(i, j) = sp * x[k++];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) Kd(i, j) = sd * x[k++];
+  } else {
+    Kp.setZero();
+    Kd.setZero();
+    for (int i = 0; i < 3; ++i) Kp(i, i) = sp * x[k++];
+    for (int i = 0; i < 3; ++i) Kd(i, i) = sd * x[k++];
+  }
+}
+
+Mat36 model_gain(const PdGainProblem& p, const Eigen::Matrix3d& Kp, const Eigen::Matrix3d& Kd) {
+  Mat36 K;
+  K << Kp, Kd;  // u = -(Kp theta + Kd theta-dot) (eq. 5.40) on [theta; theta-dot]
+  return p.gain_scale * K;
+}
+
+struct PdState {
+  Evaluator* ev;
+  const PdGainProblem* p;
+  double sp, sd;
+  double best_cost = std::numeric_limits<double>::infinity();
+  Eigen::Matrix3d best_Kp, best_Kd;
+};
+
+double nlopt_pd_cost(unsigned n, const double* x, double* grad, void* data) {
+  (void)n;
+  (void)grad;
+  auto* s = static_cast<PdState*>(data);
+  Eigen::Matrix3d Kp, Kd;
+  pd_of(*s->p, x, s->sp, s->sd, Kp, Kd);
+  Evaluator::Eval e = s->ev->evaluate_k(model_gain(*s->p, Kp, Kd));
+  if (s->p->periods > 1) e.cost = per_orbit_cost(e.floquet, s->p->periods);
+  if (e.cost < s->best_cost) {
+    s->best_cost = e.cost;
+    s->best_Kp = Kp;
+    s->best_Kd = Kd;
+  }
+  s->ev->report(e);
+  return e.cost;
+}
+
+}  // namespace
+
+PdOptimizeResult optimize_pd_gains(const PdGainProblem& pd, const QOptimizeOptions& opt) {
+  const char* who = "optimize_pd_gains";
+  const std::string w = who;
+  if (!pd.Kp0.allFinite() || !pd.Kd0.allFinite()) throw Error(w + ": the starting gains Kp0, Kd0 are not finite");
+  if (!std::isfinite(pd.gain_scale) || pd.gain_scale <= 0.0)
+    throw Error(w + ": gain_scale must be positive and finite (got " + num(pd.gain_scale) + ")");
+  // the entries are searched in units of the starting diagonals' size, so that the simplex's
+  // initial step means the same for Kp and Kd whatever their units
+  const double sp = pd.Kp0.diagonal().cwiseAbs().maxCoeff(), sd = pd.Kd0.diagonal().cwiseAbs().maxCoeff();
+  if (!(sp > 0.0) || !(sd > 0.0))
+    throw Error(w + ": the starting gains need a non-zero diagonal in Kp0 and in Kd0 (they set the search's scale)");
+  QProblem p;
+  p.F = pd.F;
+  p.G = pd.G;
+  p.G_sampled = pd.G_sampled;
+  p.t0_s = pd.t0_s;
+  p.period_s = pd.period_s;
+  p.periods = pd.periods;
+  check_problem(p, who);
+  check_options(opt, who);
+  Evaluator ev(p, opt.rk4_tolerance, opt.step_margin, opt.progress);
+  PdOptimizeResult res;
+  res.Kp0 = pd.Kp0;
+  res.Kd0 = pd.Kd0;
+  const Mat36 K0 = model_gain(pd, pd.Kp0, pd.Kd0);
+  (void)ev.start_gain(K0);
+
+  // One Nelder-Mead run over the free entries from (Kp, Kd); the best point lands in st.
+  PdState st{&ev, &pd, sp, sd};
+  st.best_Kp = pd.Kp0;
+  st.best_Kd = pd.Kd0;
+  const auto run = [&](bool full, int max_evaluations) {
+    PdGainProblem stage = pd;
+    stage.full = full;
+    stage.Kp0 = st.best_Kp;
+    stage.Kd0 = st.best_Kd;
+    st.p = &stage;
+    const unsigned n = full ? 18u : 6u;
+    std::vector<double> x(n);
+    std::size_t k = 0;
+    if (full) {
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) x[k++] = stage.Kp0(i, j) / sp;
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) x[k++] = stage.Kd0(i, j) / sd;
+    } else {
+      for (int i = 0; i < 3; ++i) x[k++] = stage.Kp0(i, i) / sp;
+      for (int i = 0; i < 3; ++i) x[k++] = stage.Kd0(i, i) / sd;
+    }
+    nlopt::opt o(nlopt::LN_NELDERMEAD, n);
+    o.set_min_objective(nlopt_pd_cost, &st);
+    o.set_maxeval(std::max(1, max_evaluations));
+    o.set_xtol_abs(opt.xtol_log);
+    o.set_ftol_abs(opt.ftol_abs);
+    o.set_initial_step(opt.initial_step);
+    double fmin = 0.0;
+    std::string why;
+    try {
+      why = result_name(o.optimize(x, fmin));
+    } catch (const nlopt::roundoff_limited&) {
+      why = "roundoff limited";
+    } catch (const std::runtime_error& e) {
+      why = std::string("nlopt failure: ") + e.what();
+    }
+    st.p = &pd;
+    return why;
+  };
+  // The diagonal entries first, then (full) all 18 from that optimum, restarted while a run
+  // still lowers the cost by more than 1e-6 relative: Nelder-Mead in 18 dimensions stalls on
+  // its own simplex (from the thesis's start in sec. 6.4 it ends at a radius of 2.2 where the
+  // diagonal search reaches 0.97), and restarting from the best point rebuilds it.
+  // Each stage has max_evaluations: the full search's diagonal stage is the diagonal search
+  // itself, so the full result is never worse than the diagonal one.
+  res.stop_reason = run(false, opt.max_evaluations);
+  if (pd.full) {
+    const int budget = ev.evaluations() + opt.max_evaluations;
+    res.stop_reason = "diagonal: " + res.stop_reason;
+    for (int restart = 0; ev.evaluations() < budget; ++restart) {
+      const double before = st.best_cost;
+      const std::string why = run(true, budget - ev.evaluations());
+      res.stop_reason += "; full run " + std::to_string(restart + 1) + ": " + why;
+      if (!(st.best_cost < before * (1.0 - 1e-6))) break;
+    }
+  }
+  res.evaluations = ev.evaluations();
+  res.Kp = st.best_Kp;
+  res.Kd = st.best_Kd;
+  res.floquet0 = final_floquet(p, K0, opt.final_rk4_tolerance);
+  res.cost0 = per_orbit_cost(res.floquet0, pd.periods);
+  res.floquet = final_floquet(p, model_gain(pd, res.Kp, res.Kd), opt.final_rk4_tolerance);
+  res.cost = per_orbit_cost(res.floquet, pd.periods);
   return res;
 }
 

@@ -53,10 +53,13 @@ Search search_axis(const sim::Scenario& base, const Controller& controller, cons
                    const Eigen::Vector3d& w0, const RobustnessOptions& o, double threshold,
                    const std::atomic<bool>& abort) {
   Search s;
+  // about the equilibrium the controller holds (attitude/equilibrium.hpp): the axis and the rate
+  // in its frame e, q_bo = q_be q_eo (the identity for a diagonal inertia)
+  const Equilibrium eq = sim::equilibrium(base);
   const auto converges = [&](double phi) {
     sim::Scenario sc = base;
-    sc.q_bo0 = Quaternion::from_axis_angle(axis, phi);
-    sc.w0_radps = w0;
+    sc.q_bo0 = eq.q_bo * Quaternion::from_axis_angle(axis, phi);
+    sc.w0_radps = eq.R_be * w0;
     sc.w0_frame = sim::RateFrame::body_orbit;
     ++s.simulations;
     return converged(sim::simulate(sc, controller), threshold);

@@ -146,9 +146,12 @@ void check_weight(const Reader& rd, const YAML::Node& n, const std::string& path
 control::DesignSpec read_controller(const Reader& rd, const YAML::Node& n) {
   control::DesignSpec spec;
   if (!n.IsDefined() || n.IsNull()) return spec;
-  rd.keys(n, "controller", {"type", "law", "Kp", "Kd", "Q", "R", "K", "form", "orbits", "sample_period_s"});
+  rd.keys(n, "controller",
+          {"type", "law", "Kp", "Kd", "Q", "R", "K", "form", "orbits", "sample_period_s", "gain_step_s"});
   const std::string type =
-      rd.choice(rd.required(n, "controller", "type"), "controller.type", {"none", "pd", "lqr"});
+      rd.choice(rd.required(n, "controller", "type"), "controller.type", {"none", "pd", "lqr", "periodic_lqr"});
+  if (type != "periodic_lqr" && n["gain_step_s"].IsDefined())
+    rd.fail(n["gain_step_s"], "controller.gain_step_s", "used with type periodic_lqr only");
   if (type == "none") {
     for (const char* k : {"law", "Kp", "Kd", "Q", "R", "K"})
       if (n[k].IsDefined()) rd.fail(n[k], std::string("controller.") + k, "not used with type none");
@@ -177,9 +180,13 @@ control::DesignSpec read_controller(const Reader& rd, const YAML::Node& n) {
     spec.Kd = rd.mat3(rd.required(n, "controller", "Kd"), "controller.Kd");
     return spec;
   }
-  spec.kind = control::LawKind::lqr;
+  spec.kind = type == "periodic_lqr" ? control::LawKind::periodic_lqr : control::LawKind::lqr;
   for (const char* k : {"Kp", "Kd"})
-    if (n[k].IsDefined()) rd.fail(n[k], std::string("controller.") + k, "not used with type lqr (P-D only)");
+    if (n[k].IsDefined()) rd.fail(n[k], std::string("controller.") + k, "not used with type " + type + " (P-D only)");
+  if (type == "periodic_lqr") {
+    if (n["K"].IsDefined()) rd.fail(n["K"], "controller.K", "a periodic LQR is designed from Q and R (no given K)");
+    if (n["gain_step_s"].IsDefined()) spec.gain_step_s = rd.positive(n["gain_step_s"], "controller.gain_step_s");
+  }
   if (n["K"].IsDefined()) {
     const YAML::Node k = n["K"];
     if (!k.IsSequence() || k.size() != 3) rd.fail(k, "controller.K", "expected three rows of six numbers");
@@ -449,6 +456,12 @@ LoadedScenario parse_scenario(const std::string& text, const std::string& source
   // the controller of the nonlinear loop: an LQR is designed here (eq. 5.43-5.44)
   try {
     control::Mat36 Kq = out.design.K ? *out.design.K : control::Mat36::Zero();
+    if (out.design.kind == control::LawKind::periodic_lqr) {
+      control::DesignSpec quick = out.design;
+      quick.floquet_check = false;
+      out.controller = control::make_controller(out.design, control::design(sc, quick));
+      return out;
+    }
     if (out.design.kind == control::LawKind::lqr && !out.design.K) {
       control::DesignSpec quick = out.design;
       quick.floquet_check = false;

@@ -206,3 +206,89 @@ TEST(QOptimizeBadInput, ErrorsNameTheField) {
 }
 
 }  // namespace
+
+namespace {
+
+PdGainProblem pd_problem(bool full) {
+  const QProblem q = thesis_problem();
+  PdGainProblem p;
+  p.F = q.F;
+  p.G = q.G;
+  p.period_s = q.period_s;
+  p.Kp0 = 1e-4 * Eigen::Matrix3d::Identity();  // eq. 6.5 (sec. 6.3.1)
+  p.Kd0 = 5e-3 * Eigen::Matrix3d::Identity();
+  p.full = full;
+  p.gain_scale = 2.0;  // the quaternion form: theta = 2 q
+  return p;
+}
+
+Mat36 pd_model_gain(const Eigen::Matrix3d& Kp, const Eigen::Matrix3d& Kd) {
+  Mat36 K;
+  K << Kp, Kd;
+  return 2.0 * K;
+}
+
+}  // namespace
+
+// The P-D gain search (sec. 7.3) on the thesis's periodic model: the diagonal search keeps the
+// off-diagonal entries at zero, both lower the thesis's cost from the start of eq. 6.5, and the
+// reported cost is that of an independent Runge-Kutta-Fehlberg 7(8) monodromy of the returned
+// gains at rtol 1e-12 (to 1e-6 relative: the search's RK4 at the final tolerance 1e-10 and the
+// adaptive method agree to ~1e-9; a transposed or mis-scaled gain is off by O(1)). The full
+// search, which starts from the diagonal optimum, ends at or below it.
+TEST(PdOptimize, DiagonalAndFullGainsLowerTheCost) {
+  QOptimizeOptions o;
+  o.max_evaluations = 1500;
+  o.initial_step = 0.3;
+  const PdOptimizeResult d = optimize_pd_gains(pd_problem(false), o);
+  const PdOptimizeResult f = optimize_pd_gains(pd_problem(true), o);
+  const QProblem q = thesis_problem();
+  for (const PdOptimizeResult* r : {&d, &f}) {
+    EXPECT_LT(r->cost, 0.5 * r->cost0);
+    EXPECT_NEAR(r->cost, rkf78_cost(q, pd_model_gain(r->Kp, r->Kd)), 1e-6 * r->cost);
+    EXPECT_NEAR(r->cost0, rkf78_cost(q, pd_model_gain(r->Kp0, r->Kd0)), 1e-6 * r->cost0);
+    EXPECT_LE(r->evaluations, 2 * o.max_evaluations + 2);
+  }
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      if (i != j) {
+        EXPECT_EQ(d.Kp(i, j), 0.0);
+        EXPECT_EQ(d.Kd(i, j), 0.0);
+      }
+  EXPECT_LE(f.cost, d.cost * (1.0 + 1e-9));
+  EXPECT_GT((f.Kp - f.Kp.diagonal().asDiagonal().toDenseMatrix()).norm(), 0.0);  // it used them
+  std::cout << "[ measured ] P-D search, thesis gg case: cost " << d.cost0 << " -> " << d.cost << " (diagonal, radius "
+            << d.floquet.spectral_radius << ", " << d.evaluations << " evaluations), " << f.cost << " (full, radius "
+            << f.floquet.spectral_radius << ", " << f.evaluations << " evaluations)\n";
+}
+
+TEST(PdOptimize, BadInput) {
+  expect_error_naming(
+      [] {
+        PdGainProblem p = pd_problem(true);
+        p.Kp0(0, 0) = std::nan("");
+        (void)optimize_pd_gains(p);
+      },
+      "Kp0");
+  expect_error_naming(
+      [] {
+        PdGainProblem p = pd_problem(true);
+        p.Kd0.setZero();
+        (void)optimize_pd_gains(p);
+      },
+      "non-zero diagonal");
+  expect_error_naming(
+      [] {
+        PdGainProblem p = pd_problem(false);
+        p.gain_scale = 0.0;
+        (void)optimize_pd_gains(p);
+      },
+      "gain_scale");
+  expect_error_naming(
+      [] {
+        PdGainProblem p = pd_problem(false);
+        p.period_s = -1.0;
+        (void)optimize_pd_gains(p);
+      },
+      "period_s");
+}

@@ -167,6 +167,22 @@ TEST(Scenario, TargetAttitude) {
                "attitude.target_q_bo", "zero");
 }
 
+// controller.type periodic_lqr: loads and builds its controller; gain_step_s belongs to it only,
+// and given gains K are refused.
+TEST(Scenario, PeriodicLqr) {
+  const std::string lqr = edit("  type: pd\n  Kp: [1.0e-4, 1.0e-4, 1.0e-4]\n  Kd: [5.0e-3, 5.0e-3, 5.0e-3]",
+                               "  type: periodic_lqr\n  Q: [1.0e-3, 1.0e-3, 1.0e-3, 1, 1, 1]\n  gain_step_s: 20");
+  const LoadedScenario ls = parse_scenario(lqr, "s.yaml");
+  EXPECT_EQ(ls.controller->name(), "periodic-lqr");
+  EXPECT_EQ(ls.design.gain_step_s, 20.0);
+  std::string wrong = lqr;
+  wrong.replace(wrong.find("periodic_lqr"), 12, "lqr");
+  expect_error(wrong, 15, "controller.gain_step_s", "periodic_lqr only");
+  std::string k = lqr;
+  k.replace(k.find("  Q: [1.0e-3, 1.0e-3, 1.0e-3, 1, 1, 1]"), 38, "  K: [[1,0,0,0,0,0],[0,1,0,0,0,0],[0,0,1,0,0,0]]");
+  expect_error(k, 14, "controller.K", "no given K");
+}
+
 TEST(Scenario, MissingFileIsAnError) { EXPECT_THROW((void)load_scenario("/nonexistent/s.yaml"), Error); }
 
 }  // namespace

@@ -19,13 +19,17 @@
 #include "magadcs/control/controller.hpp"
 #include "magadcs/control/floquet.hpp"
 #include "magadcs/control/linear_model.hpp"
+#include "magadcs/control/periodic_lqr.hpp"
+#include "magadcs/control/periodic_riccati.hpp"
 #include "magadcs/control/riccati.hpp"
 #include "magadcs/sim/simulator.hpp"
 
 namespace magadcs::control {
 
 enum class Conventions { physical, thesis };
-enum class LawKind { none, pd, lqr };
+// periodic_lqr: the time-varying LQR on the periodic G(t) (sec. 5.1.5), solve_periodic_riccati
+// over `orbits` orbits, run from a gain table (control/periodic_lqr.hpp).
+enum class LawKind { none, pd, lqr, periodic_lqr };
 
 struct DesignSpec {
   LawKind kind = LawKind::none;
@@ -39,6 +43,7 @@ struct DesignSpec {
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   std::optional<Mat36> K;  // LQR gains given on the quaternion state (no Riccati), e.g. optimised
   double sample_period_s = 0.0;
+  double gain_step_s = 10.0;  // periodic LQR: spacing of the gain table K(t)
   FloquetOptions floquet;
   bool floquet_check = true;  // false: the gain only (Design::floquet left empty)
 };
@@ -51,7 +56,18 @@ struct Design {
   FloquetResult floquet;            // of F - G(t) K over `orbits` periods
   Mat6 A_lti;                       // F - G-bar K
   Eigen::Matrix<std::complex<double>, 6, 1> lti_eigenvalues;
+  // periodic LQR: K(t) on the model's state and on [q; q-dot] (K and K_quaternion above are
+  // their means over the span), and the periodic Riccati solution they come from
+  std::shared_ptr<const GainTable> K_table;
+  std::shared_ptr<const GainTable> K_table_quaternion;
+  std::shared_ptr<const PeriodicRiccatiResult> periodic;
+  // The gain on the model's state at t: K_table's K(t), else the constant K.
+  [[nodiscard]] Mat36 K_at(double t_s) const { return K_table ? K_table->at(t_s) : K; }
 };
+
+// The Floquet analysis of a design's loop x' = (F - G(t) K(t)) x over opt.periods orbits from
+// the model's t0 (floquet.hpp; with K(t) of a periodic LQR through floquet_general).
+FloquetResult design_floquet(const Design& d, const FloquetOptions& opt);
 
 // The scenario with the thesis's design conventions applied to its field (see above). Throws
 // Error if the scenario has no spherical-harmonic coefficients to take the dipole from.
@@ -72,7 +88,8 @@ double quaternion_gain_factor(StateForm form);
 // are those of the e axes, roll, pitch and yaw about the orbital axes at equilibrium.
 std::unique_ptr<Controller> make_controller(const DesignSpec& spec, const Mat36& K_quaternion,
                                             const Equilibrium& eq);
-// The same with the design's gain and equilibrium.
+// The same with the design's gain (or gain table) and equilibrium. The three-argument form
+// throws Error for a periodic LQR, which needs its design's table.
 std::unique_ptr<Controller> make_controller(const DesignSpec& spec, const Design& d);
 
 // A gain on the e frame's state [q_e; q_e-dot] (moment in e axes) as one on the same state

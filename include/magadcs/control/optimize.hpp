@@ -109,6 +109,10 @@ Mat36 lqr_gain(const Mat6& F, const Mat63& G_bar, const Vec6& q_diag, const Eige
 
 // The thesis's cost: sum_i |mu_i|^2 (sec. 5.2.4).
 double multiplier_cost(const FloquetResult& r);
+// The same per orbit for a monodromy over N orbits: sum_i |mu_i|^(2/N) (N = 1: the thesis's).
+// Over several orbits the plain sum spans tens of decades (1e44 from the thesis's sec. 6.4 start
+// over 15 orbits), which a simplex search cannot rank; the per-orbit form keeps it O(1).
+double per_orbit_cost(const FloquetResult& r, int periods);
 
 // All three throw magadcs::Error for a non-finite F, G-bar or R, a non-positive or non-finite
 // q0 entry, a bad period / periods / t0 (as floquet), an empty G without G_sampled, a starting
@@ -118,5 +122,44 @@ QOptimizeResult optimize_q_eigenvector(const QProblem& p, const EigenvectorOptio
 // Also throws for an empty constraint function or a non-finite limit.
 QOptimizeResult optimize_q_constrained(const QProblem& p, const GainConstraintFn& constraint, double limit,
                                        const QOptimizeOptions& opt = {});
+
+// The P-D gains themselves (thesis sec. 7.3, first item of future work: "all 18 elements of
+// Kp and Kd"): minimise the thesis's cost J = sum |mu_i|^2 (per_orbit_cost over `periods`
+// orbits) of x' = (F - G(t) K) x with
+// K = gain_scale [Kp Kd] (eq. 5.40 on [theta; theta-dot]; on the quaternion form's state
+// [q; q-dot] theta = 2 q, so gain_scale = 2 there, as control::design does), by Nelder-Mead
+// (NLopt LN_NELDERMEAD) over the 18 entries (full) or the 6 diagonal ones, each in units of the
+// largest starting diagonal entry of its matrix. The monodromy as for the Q search (sampled G,
+// re-sampled when a gain needs a finer step; rk4_tolerance of the options); xtol_log is the
+// absolute tolerance on those scaled entries, initial_step the simplex's size in them. The full
+// search first runs the diagonal one (max_evaluations), then all 18 entries from its optimum,
+// restarted while a run lowers the cost by more than 1e-6 relative (another max_evaluations in
+// all): Nelder-Mead in 18 dimensions stalls on its own simplex, and the full result is never
+// worse than the diagonal one. Where the
+// loop's gains come from a scenario, they act in its equilibrium frame (control/design.hpp).
+struct PdGainProblem {
+  Mat6 F = Mat6::Zero();
+  InputMatrixFn G;
+  std::shared_ptr<const SampledInput> G_sampled;
+  double t0_s = 0.0;
+  double period_s = 0.0;
+  int periods = 1;
+  Eigen::Matrix3d Kp0 = Eigen::Matrix3d::Zero();  // the start; non-zero diagonals
+  Eigen::Matrix3d Kd0 = Eigen::Matrix3d::Zero();
+  bool full = true;         // all 18 entries, or the 6 diagonal ones (off-diagonals then 0)
+  double gain_scale = 2.0;  // model K = gain_scale [Kp Kd]
+};
+
+struct PdOptimizeResult {
+  Eigen::Matrix3d Kp, Kd, Kp0, Kd0;
+  FloquetResult floquet, floquet0;  // reported at final_rk4_tolerance from G(t)
+  double cost = 0.0, cost0 = 0.0;
+  int evaluations = 0;
+  std::string stop_reason;
+};
+
+// Throws magadcs::Error for non-finite starting gains, a zero diagonal in Kp0 or Kd0, a
+// non-positive gain_scale, and as the Q searches for the problem's F, G, period and options.
+PdOptimizeResult optimize_pd_gains(const PdGainProblem& p, const QOptimizeOptions& opt = {});
 
 }  // namespace magadcs::control

@@ -8,7 +8,9 @@
 // for each axis a of a fixed set and each initial rate w of a list, the scenario is simulated
 // (sim::simulate, the scenario's duration, field, integrator and limits) from
 //   q_bo(0) = [a sin(phi/2); cos(phi/2)]   (eq. 3.36),  w_bo(0) = w,
-// and the run "converges" when the pointing error (rotation angle of q_bo) stays below the
+// about the scenario's equilibrium (sim::equilibrium: q_bo(0) = q_be q(a, phi), a and w in its
+// frame e; the identity for a diagonal inertia), and the run "converges" when the pointing
+// error (the rotation angle from the equilibrium) stays below the
 // threshold at every output sample of the last quarter of the run. Per axis, the angle phi is
 // searched on [min_angle, max_angle]:
 //   - not converging at min_angle: the axis's capture angle is 0;
