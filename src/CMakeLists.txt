@@ -35,6 +35,7 @@ add_library(magadcs
   control/floquet.cpp
   control/optimize.cpp
   control/robustness.cpp
+  control/tune.cpp
   hardware/coil.cpp
   hardware/analysis.cpp
   sim/simulator.cpp

@@ -25,6 +25,7 @@ add_executable(magadcs_tests
   control/test_linear_model.cpp
   control/test_full_inertia.cpp
   control/test_periodic_lqr.cpp
+  control/test_tune.cpp
   control/test_floquet.cpp
   control/test_optimize.cpp
   control/test_thesis_cases.cpp

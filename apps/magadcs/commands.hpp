@@ -15,6 +15,8 @@ std::function<int()> add_simulate_command(CLI::App& app);
 std::function<int()> add_design_command(CLI::App& app);
 std::function<int()> add_floquet_command(CLI::App& app);
 std::function<int()> add_optimize_command(CLI::App& app);
+// magadcs tune SCENARIO --requirements REQ.yaml -o OUT.yaml: Q or P-D gains under requirements
+std::function<int()> add_tune_command(CLI::App& app);
 // Registers `robustness` (the nonlinear capture angle, sec. 7.3).
 std::function<int()> add_robustness_command(CLI::App& app);
 // Registers `run` and `reproduce` (the main job and thesis chapter 6, with the report).

@@ -2,6 +2,7 @@
 // sec. 7.3).
 #include <yaml-cpp/yaml.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -467,6 +468,96 @@ std::function<int()> add_optimize_command(CLI::App& app) {
     write_atomically(a->out, text.str());
     std::cerr << "wrote " << a->out << "\n";
     return 0;
+  };
+}
+
+std::function<int()> add_tune_command(CLI::App& app) {
+  struct Args {
+    std::string scenario;
+    std::string requirements;
+    std::string out;
+    int max_evaluations = 300;
+    double max_time_s = 60.0;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand(
+      "tune", "Search Q (lqr, periodic_lqr) or the P-D gains (pd) under requirements and say which hold");
+  sub->add_option("scenario", a->scenario, "Scenario file (YAML)")->required();
+  sub->add_option("-r,--requirements", a->requirements,
+                  "Requirements file (YAML): settle, peak_moment_Am2, mean_power, floquet_radius_max (docs/control.md)")
+      ->required();
+  sub->add_option("-o,--output", a->out, "Write the scenario with the tuned controller here (ready to simulate)")
+      ->required();
+  sub->add_option("--max-evaluations", a->max_evaluations, "Designs tried at most (each one nonlinear run)")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  sub->add_option("--max-time-s", a->max_time_s, "Stop the search after this long")->capture_default_str();
+  return [a]() -> int {
+    if (!std::isfinite(a->max_time_s) || a->max_time_s <= 0.0)
+      throw Error("--max-time-s " + fmt(a->max_time_s) + ": must be positive and finite");
+    const io::LoadedScenario ls = io::load_scenario(a->scenario);
+    const control::Requirements req = io::load_requirements(a->requirements);
+    {  // the output's folder before the work, not after
+      const std::filesystem::path p(a->out);
+      if (p.has_parent_path() && !std::filesystem::is_directory(p.parent_path()))
+        throw Error(a->out + ": the folder " + p.parent_path().string() + " does not exist");
+      if (std::filesystem::is_directory(p)) throw Error(a->out + ": is a folder; give a file name");
+    }
+    control::TuneOptions o;
+    o.max_evaluations = a->max_evaluations;
+    o.max_time_s = a->max_time_s;
+    o.progress = [](int n, double viol, double effort) {
+      if (n % 10 != 0) return;
+      std::cerr << "\rtune: design " << n << ", best: " << (viol > 0.0 ? "violation " + fmt(viol) : std::string("feasible"))
+                << ", effort " << fmt(effort) << " of the start's      " << std::flush;
+    };
+    const auto t0 = std::chrono::steady_clock::now();
+    const control::TuneResult r = control::tune(ls.scenario, ls.design, req, o);
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::cerr << "\n";
+    std::cout << "tune " << ls.scenario.name << ": " << r.evaluations << " designs in " << secs << " s ("
+              << r.stop_reason << ")\n";
+    std::cout << "  requirement                              limit        start       result\n";
+    for (const control::RequirementCheck& c : r.checks) {
+      std::cout << "  " << std::left << std::setw(36) << c.name << std::right << std::setw(12) << c.limit << " "
+                << std::setw(12) << c.start << " " << std::setw(12) << c.result << " " << c.unit << "  "
+                << (c.met ? "met" : "NOT MET");
+      if (!c.met) std::cout << " (by " << c.result - c.limit << " " << c.unit << ", " << 100.0 * (c.result / c.limit - 1.0) << " %)";
+      std::cout << "\n";
+    }
+    std::cout << "  moment effort int |M|^2 dt: " << r.effort0 << " -> " << r.effort << " A^2 m^4 s\n";
+    std::cout << (r.all_met ? "all requirements met" : "NOT all requirements met: the best design found is written") << "\n";
+    YAML::Node root = YAML::LoadFile(a->scenario);
+    if (r.spec.kind == control::LawKind::pd) {
+      YAML::Node kp(YAML::NodeType::Sequence), kd(YAML::NodeType::Sequence);
+      for (int i = 0; i < 3; ++i) {
+        kp.push_back(r.spec.Kp(i, i));
+        kd.push_back(r.spec.Kd(i, i));
+      }
+      kp.SetStyle(YAML::EmitterStyle::Flow);
+      kd.SetStyle(YAML::EmitterStyle::Flow);
+      root["controller"]["Kp"] = kp;
+      root["controller"]["Kd"] = kd;
+    } else {
+      YAML::Node q(YAML::NodeType::Sequence);
+      for (int i = 0; i < 6; ++i) q.push_back(r.spec.Q(i, i));
+      q.SetStyle(YAML::EmitterStyle::Flow);
+      root["controller"]["Q"] = q;
+    }
+    if (root["name"].IsDefined()) root["name"] = root["name"].as<std::string>() + "-tuned";
+    YAML::Emitter em;
+    em.SetDoublePrecision(10);
+    em << root;
+    std::ostringstream text;
+    text << "# " << a->scenario << " tuned by magadcs tune -r " << a->requirements << ": "
+         << (r.all_met ? "all requirements met" : "NOT all requirements met") << "\n";
+    for (const control::RequirementCheck& c : r.checks)
+      text << "#   " << c.name << ": " << c.result << " " << c.unit << " (limit " << c.limit << ")"
+           << (c.met ? "" : " NOT MET") << "\n";
+    text << em.c_str() << "\n";
+    write_atomically(a->out, text.str());
+    std::cerr << "wrote " << a->out << "\n";
+    return r.all_met ? 0 : 1;
   };
 }
 

@@ -19,6 +19,7 @@ int main(int argc, char** argv) try {
   auto run_design = magadcs::cli::add_design_command(app);
   auto run_floquet = magadcs::cli::add_floquet_command(app);
   auto run_optimize = magadcs::cli::add_optimize_command(app);
+  auto run_tune = magadcs::cli::add_tune_command(app);
   auto run_robustness = magadcs::cli::add_robustness_command(app);
   auto run_run = magadcs::cli::add_run_command(app);
   auto run_reproduce = magadcs::cli::add_reproduce_command(app);
@@ -43,6 +44,7 @@ int main(int argc, char** argv) try {
     if (app.got_subcommand("design")) return run_design();
     if (app.got_subcommand("floquet")) return run_floquet();
     if (app.got_subcommand("optimize")) return run_optimize();
+    if (app.got_subcommand("tune")) return run_tune();
     if (app.got_subcommand("robustness")) return run_robustness();
     if (app.got_subcommand("run")) return run_run();
     if (app.got_subcommand("reproduce")) return run_reproduce();

@@ -474,6 +474,75 @@ LoadedScenario parse_scenario(const std::string& text, const std::string& source
   return out;
 }
 
+control::Requirements parse_requirements(const std::string& text, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw Error(source + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
+  }
+  const Reader rd(source);
+  if (!root.IsDefined() || root.IsNull()) throw Error(source + ": the requirements file is empty");
+  rd.keys(root, "", {"settle", "peak_moment_Am2", "mean_power", "floquet_radius_max"});
+  control::Requirements r;
+  const auto per_axis = [&](const YAML::Node& n, const std::string& path) -> Eigen::Vector3d {
+    if (n.IsSequence()) {
+      const Eigen::Vector3d v = rd.vec3(n, path);
+      for (int i = 0; i < 3; ++i)
+        if (!(v[i] > 0.0)) rd.fail(n, path, "must be positive on every axis");
+      return v;
+    }
+    return Eigen::Vector3d::Constant(rd.positive(n, path));
+  };
+  if (root["settle"].IsDefined()) {
+    const YAML::Node s = root["settle"];
+    rd.keys(s, "settle", {"within_orbits", "within_s", "to_deg"});
+    if (s["within_orbits"].IsDefined() && s["within_s"].IsDefined())
+      rd.fail(s["within_s"], "settle.within_s",
+              "settle.within_orbits is given too: the two contradict each other unless equal, give one");
+    if (s["within_orbits"].IsDefined()) {
+      r.settle_orbits = rd.positive(s["within_orbits"], "settle.within_orbits");
+      if (*r.settle_orbits > 1000.0) rd.fail(s["within_orbits"], "settle.within_orbits", "must be at most 1000");
+    } else if (s["within_s"].IsDefined()) {
+      r.settle_s = rd.positive(s["within_s"], "settle.within_s");
+    } else {
+      rd.fail(s, "settle", "needs within_orbits or within_s");
+    }
+    const double deg = rd.positive(rd.required(s, "settle", "to_deg"), "settle.to_deg");
+    if (!(deg < 180.0)) rd.fail(s["to_deg"], "settle.to_deg", "must be below 180");
+    r.settle_angle_rad = deg * kDeg;
+  }
+  if (root["peak_moment_Am2"].IsDefined()) r.peak_moment_Am2 = per_axis(root["peak_moment_Am2"], "peak_moment_Am2");
+  if (root["mean_power"].IsDefined()) {
+    const YAML::Node p = root["mean_power"];
+    rd.keys(p, "mean_power", {"max_W", "W_per_Am2_squared"});
+    r.mean_power_W = rd.positive(rd.required(p, "mean_power", "max_W"), "mean_power.max_W");
+    r.power_W_per_Am2sq =
+        per_axis(rd.required(p, "mean_power", "W_per_Am2_squared"), "mean_power.W_per_Am2_squared");
+  }
+  if (root["floquet_radius_max"].IsDefined()) {
+    const double rho = rd.positive(root["floquet_radius_max"], "floquet_radius_max");
+    if (!(rho < 1.0))
+      rd.fail(root["floquet_radius_max"], "floquet_radius_max", "must be below 1 (a margin inside the unit circle)");
+    r.floquet_radius_max = rho;
+  }
+  try {
+    control::validate(r);
+  } catch (const Error& e) {
+    rd.fail(root, "(top level)", e.what());
+  }
+  return r;
+}
+
+control::Requirements load_requirements(const std::string& path) {
+  if (std::filesystem::is_directory(path)) throw Error(path + ": is a folder, not a requirements file");
+  std::ifstream f(path);
+  if (!f) throw Error(path + ": cannot open the requirements file");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return parse_requirements(ss.str(), path);
+}
+
 LoadedScenario load_scenario(const std::string& path) {
   std::ifstream f(path);
   if (!f) throw Error(path + ": cannot open the scenario file");

@@ -201,6 +201,37 @@ optimize_constrained_bad)
   run optimize "$tmp/missing.yaml" -o "$tmp/opt.yaml" --peak-moment-limit-Am2 0.1
   [ "$(rc)" = 2 ] || fail "exit $(rc), want 2"; has err 'cannot open the scenario file'
   [ ! -e "$tmp/opt.yaml" ] || fail "a failed optimize must write nothing" ;;
+tune)
+  # HokieSat's LQR tuned to examples/requirements/hokiesat.yaml: every requirement met, and the
+  # written scenario designs and simulates
+  src=$(cd "$(dirname "$0")/../.." && pwd)
+  run tune "$src/examples/thesis/6_3_gg_lqr.yaml" -r "$src/examples/requirements/hokiesat.yaml" -o "$tmp/t.yaml"
+  [ "$(rc)" = 0 ] || fail "exit $(rc)"
+  has out '^all requirements met'
+  has out 'Floquet spectral radius .* met'
+  run design "$tmp/t.yaml"
+  [ "$(rc)" = 0 ] || fail "the tuned scenario does not design: exit $(rc)"
+  python3 - "$tmp/out" <<'PY' || fail "the tuned design's radius is above 0.45"
+import re, sys
+m = re.search(r"^spectral radius ([0-9.e+-]+) ->", open(sys.argv[1]).read(), re.M)
+assert m and float(m.group(1)) <= 0.45, m
+PY
+  ;;
+tune_bad)
+  src=$(cd "$(dirname "$0")/../.." && pwd)
+  printf 'peak_moment_mAm2: 3\n' > "$tmp/r1.yaml"
+  run tune "$src/examples/thesis/6_3_gg_lqr.yaml" -r "$tmp/r1.yaml" -o "$tmp/t.yaml"
+  [ "$(rc)" = 2 ] || fail "exit $(rc), want 2"; has err "r1.yaml:1: peak_moment_mAm2: unknown key"
+  printf 'settle: {within_orbits: 3, within_s: 9000, to_deg: 1}\n' > "$tmp/r2.yaml"
+  run tune "$src/examples/thesis/6_3_gg_lqr.yaml" -r "$tmp/r2.yaml" -o "$tmp/t.yaml"
+  [ "$(rc)" = 2 ] || fail "exit $(rc), want 2"; has err "r2.yaml:1: settle.within_s: .*contradict"
+  run tune "$src/examples/thesis/6_3_gg_lqr.yaml" -r "$tmp/missing.yaml" -o "$tmp/t.yaml"
+  [ "$(rc)" = 2 ] || fail "exit $(rc), want 2"; has err 'cannot open the requirements file'
+  run tune "$src/examples/thesis/6_2_no_control_6deg.yaml" -r "$src/examples/requirements/hokiesat.yaml" -o "$tmp/t.yaml"
+  [ "$(rc)" = 2 ] || fail "exit $(rc), want 2"; has err 'must be of type pd, lqr or periodic_lqr'
+  run tune "$src/examples/thesis/6_3_gg_lqr.yaml" -r "$src/examples/requirements/hokiesat.yaml" -o "$tmp/nofolder/t.yaml"
+  [ "$(rc)" = 2 ] || fail "exit $(rc), want 2"; has err 'does not exist'
+  [ ! -e "$tmp/t.yaml" ] || fail "a failed tune must write nothing" ;;
 *) echo "unknown case $case_name"; exit 2 ;;
 esac
 echo "ok [$case_name]"

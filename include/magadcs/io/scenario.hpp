@@ -10,6 +10,7 @@
 
 #include "magadcs/control/controller.hpp"
 #include "magadcs/control/design.hpp"
+#include "magadcs/control/tune.hpp"
 #include "magadcs/sim/simulator.hpp"
 
 namespace magadcs::io {
@@ -25,5 +26,16 @@ LoadedScenario load_scenario(const std::string& path);
 // The same from text; `source` names it in messages, `base_dir` resolves relative model paths.
 LoadedScenario parse_scenario(const std::string& yaml_text, const std::string& source,
                               const std::string& base_dir = ".");
+
+// A requirements file for `magadcs tune` (control/tune.hpp), every key with its unit:
+//   settle: {within_orbits: 5, to_deg: 2}
+//   peak_moment_Am2: 0.1                 # or [x, y, z], per body axis
+//   mean_power: {max_W: 0.2, W_per_Am2_squared: 12.5}   # or [kx, ky, kz]
+//   floquet_radius_max: 0.8
+// Errors name the file, the line and the key: unknown keys (a unit the key does not carry, say
+// peak_moment_mAm2, is an unknown key), wrong types, values out of range, and requirements that
+// contradict each other (settle given both in orbits and seconds that disagree).
+control::Requirements load_requirements(const std::string& path);
+control::Requirements parse_requirements(const std::string& yaml_text, const std::string& source);
 
 }  // namespace magadcs::io
