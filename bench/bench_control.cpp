@@ -26,8 +26,14 @@
 #include <string>
 #include <unistd.h>
 
-#include "magadcs/control/floquet.hpp"
-#include "magadcs/control/optimize.hpp"
+#include <sstream>
+
+#include "magadcs/design/design.hpp"
+#include "magadcs/design/floquet.hpp"
+#include "magadcs/design/periodic_riccati.hpp"
+#include "magadcs/design/tune.hpp"
+#include "magadcs/io/scenario.hpp"
+#include "magadcs/design/optimize.hpp"
 #include "magadcs/field/dipole.hpp"
 #include "magadcs/orbit/earth_rotation.hpp"
 #include "magadcs/orbit/elements.hpp"
@@ -152,6 +158,62 @@ void BM_magadcs_nelder_mead(benchmark::State& state) {
   state.counters["rho"] = r.floquet.spectral_radius;
 }
 BENCHMARK(BM_magadcs_nelder_mead)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// The periodic LQR (sec. 5.1.5) of the same problem: one periodic Riccati solution over one
+// orbit (multiple shooting + doubling, periodic_riccati.hpp), G(t) from the field each time.
+void BM_magadcs_periodic_riccati(benchmark::State& state) {
+  const QProblem& q = qproblem();
+  const Eigen::MatrixXd Q = q.q0_diag.asDiagonal().toDenseMatrix(), R = q.R;
+  PeriodicRiccatiResult r;
+  for (auto _ : state) {
+    r = solve_periodic_riccati([&q](double) { return Eigen::MatrixXd(q.F); },
+                               [&q](double t) { return Eigen::MatrixXd(q.G(t)); }, Q, R, 0.0, q.period_s);
+    const double& rho = r.spectral_radius;  // the const overload (see BM_magadcs_nelder_mead)
+    benchmark::DoNotOptimize(rho);
+  }
+  state.counters["rho"] = r.spectral_radius;
+  state.counters["intervals"] = r.intervals;
+  state.counters["G_evaluations"] = static_cast<double>(r.evaluations);
+}
+BENCHMARK(BM_magadcs_periodic_riccati)->Unit(benchmark::kMillisecond);
+
+// The HokieSat scenario's whole periodic-LQR design (examples/thesis/6_3_gg_lqr.yaml as type
+// periodic_lqr, the thesis's IGRF table at degree 10): linear model, periodic Riccati, gain
+// table and the Floquet check of the tabled loop.
+void BM_magadcs_periodic_lqr_design_hokiesat(benchmark::State& state) {
+  const std::string path = std::string(MAGADCS_SOURCE_DIR) + "/examples/thesis/6_3_gg_lqr.yaml";
+  std::ifstream f(path);
+  std::stringstream text;
+  text << f.rdbuf();
+  std::string yaml = text.str();
+  yaml.replace(yaml.find("type: lqr"), 9, "type: periodic_lqr");
+  const io::LoadedScenario ls = io::parse_scenario(yaml, path, std::string(MAGADCS_SOURCE_DIR) + "/examples/thesis");
+  double rho = 0.0;
+  for (auto _ : state) {
+    const Design d = design(ls.scenario, ls.design);
+    rho = d.floquet.spectral_radius;
+    const double& cr = rho;
+    benchmark::DoNotOptimize(cr);
+  }
+  state.counters["rho"] = rho;
+}
+BENCHMARK(BM_magadcs_periodic_lqr_design_hokiesat)->Unit(benchmark::kMillisecond);
+
+// magadcs tune on the CubeSat example with examples/requirements/cubesat.yaml (each design one
+// nonlinear run of 4 orbits).
+void BM_magadcs_tune_cubesat(benchmark::State& state) {
+  const io::LoadedScenario ls = io::load_scenario(std::string(MAGADCS_SOURCE_DIR) + "/examples/cubesat_wmm2025.yaml");
+  const Requirements req = io::load_requirements(std::string(MAGADCS_SOURCE_DIR) + "/examples/requirements/cubesat.yaml");
+  TuneResult r;
+  for (auto _ : state) {
+    r = tune(ls.scenario, ls.design, req);
+    const double& e = r.effort;
+    benchmark::DoNotOptimize(e);
+  }
+  state.counters["designs"] = r.evaluations;
+  state.counters["all_met"] = r.all_met ? 1.0 : 0.0;
+}
+BENCHMARK(BM_magadcs_tune_cubesat)->Unit(benchmark::kSecond)->Iterations(1);
 
 // ---- the peer --------------------------------------------------------------------------------
 

@@ -26,16 +26,16 @@ add_library(magadcs
   control/actuation.cpp
   control/controller.cpp
   control/pd.cpp
-  control/riccati.cpp
-  control/periodic_riccati.cpp
-  control/linear_model.cpp
+  design/riccati.cpp
+  design/periodic_riccati.cpp
+  design/linear_model.cpp
   control/lqr.cpp
   control/periodic_lqr.cpp
-  control/design.cpp
-  control/floquet.cpp
-  control/optimize.cpp
-  control/robustness.cpp
-  control/tune.cpp
+  design/design.cpp
+  design/floquet.cpp
+  design/optimize.cpp
+  design/robustness.cpp
+  design/tune.cpp
   hardware/coil.cpp
   hardware/analysis.cpp
   sim/simulator.cpp

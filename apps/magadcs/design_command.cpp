@@ -16,10 +16,10 @@
 
 #include "cli_util.hpp"
 #include "commands.hpp"
-#include "magadcs/control/design.hpp"
+#include "magadcs/design/design.hpp"
 #include "magadcs/control/lqr.hpp"
-#include "magadcs/control/optimize.hpp"
-#include "magadcs/control/robustness.hpp"
+#include "magadcs/design/optimize.hpp"
+#include "magadcs/design/robustness.hpp"
 #include "magadcs/error.hpp"
 #include "magadcs/io/json_matrix.hpp"
 #include "magadcs/io/results.hpp"

@@ -4,7 +4,7 @@
 #include <string>
 
 #include "commands.hpp"
-#include "magadcs/control/design.hpp"
+#include "magadcs/design/design.hpp"
 #include "magadcs/io/results.hpp"
 #include "magadcs/io/scenario.hpp"
 

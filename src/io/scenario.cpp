@@ -10,7 +10,7 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "magadcs/control/design.hpp"
+#include "magadcs/design/design.hpp"
 #include "magadcs/control/pd.hpp"
 #include "magadcs/error.hpp"
 #include "magadcs/field/loaders.hpp"

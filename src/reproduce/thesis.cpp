@@ -450,8 +450,11 @@ void write_report(const std::string& dir, const std::vector<CaseRun>& runs, cons
       c["figures"] = r.figures;
       c["conventions"] = r.conventions == control::Conventions::thesis ? "thesis" : "physical";
       c["rate_reading"] = to_string(r.reading);
-      c["controller"] = r.spec.kind == control::LawKind::none ? "none" : r.spec.kind == control::LawKind::pd ? "pd" : "lqr";
-      if (r.spec.kind == control::LawKind::lqr && !r.spec.K) {
+      c["controller"] = r.spec.kind == control::LawKind::none  ? "none"
+                        : r.spec.kind == control::LawKind::pd  ? "pd"
+                        : r.spec.kind == control::LawKind::lqr ? "lqr"
+                                                               : "periodic_lqr";
+      if ((r.spec.kind == control::LawKind::lqr || r.spec.kind == control::LawKind::periodic_lqr) && !r.spec.K) {
         json q = json::array();
         for (int i = 0; i < 6; ++i) q.push_back(r.spec.Q(i, i));  // (diagonal() is strided: no .data())
         c["Q_diag"] = q;

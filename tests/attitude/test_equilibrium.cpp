@@ -145,3 +145,22 @@ TEST(Equilibrium, AxisymmetricBodies) {
 
 }  // namespace
 }  // namespace magadcs
+
+namespace magadcs {
+namespace {
+
+// A singular inertia (a principal moment of zero: a rod's, rank 2) or one no rigid body has is
+// refused before any equilibrium is sought, naming the cause.
+TEST(Equilibrium, SingularInertiaIsRefused) {
+  const Eigen::Matrix3d R = Quaternion::from_axis_angle(Eigen::Vector3d(1.0, 2.0, 3.0), 0.4).matrix();
+  try {
+    (void)Inertia(R * Eigen::Vector3d(1.0, 1.0, 0.0).asDiagonal() * R.transpose(), "spacecraft.inertia_kgm2");
+    FAIL() << "a singular inertia was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("positive definite"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW((void)Inertia(R * Eigen::Vector3d(1.0, 1.0, 3.0).asDiagonal() * R.transpose()), Error);  // 1 + 1 < 3
+}
+
+}  // namespace
+}  // namespace magadcs

@@ -9,7 +9,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "control/thesis_periodic.hpp"
-#include "magadcs/control/floquet.hpp"
+#include "magadcs/design/floquet.hpp"
 #include "magadcs/error.hpp"
 
 namespace {

@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "magadcs/control/design.hpp"
+#include "magadcs/design/design.hpp"
 #include "magadcs/error.hpp"
 #include "magadcs/field/loaders.hpp"
 #include "magadcs/orbit/elements.hpp"

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "magadcs/control/design.hpp"
-#include "magadcs/control/linear_model.hpp"
+#include "magadcs/design/design.hpp"
+#include "magadcs/design/linear_model.hpp"
 #include "magadcs/error.hpp"
 #include "magadcs/field/loaders.hpp"
 #include "magadcs/orbit/elements.hpp"

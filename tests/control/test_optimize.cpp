@@ -9,8 +9,8 @@
 #include <cmath>
 
 #include "control/thesis_periodic.hpp"
-#include "magadcs/control/floquet.hpp"
-#include "magadcs/control/optimize.hpp"
+#include "magadcs/design/floquet.hpp"
+#include "magadcs/design/optimize.hpp"
 #include "magadcs/error.hpp"
 
 namespace {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <iostream>
 
-#include "magadcs/control/design.hpp"
+#include "magadcs/design/design.hpp"
 #include "magadcs/control/periodic_lqr.hpp"
 #include "magadcs/error.hpp"
 #include "magadcs/orbit/elements.hpp"

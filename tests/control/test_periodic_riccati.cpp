@@ -35,11 +35,11 @@
 #include <string>
 #include <vector>
 
-#include "magadcs/control/design.hpp"
-#include "magadcs/control/floquet.hpp"
-#include "magadcs/control/linear_model.hpp"
-#include "magadcs/control/periodic_riccati.hpp"
-#include "magadcs/control/riccati.hpp"
+#include "magadcs/design/design.hpp"
+#include "magadcs/design/floquet.hpp"
+#include "magadcs/design/linear_model.hpp"
+#include "magadcs/design/periodic_riccati.hpp"
+#include "magadcs/design/riccati.hpp"
 #include "magadcs/error.hpp"
 #include "magadcs/field/loaders.hpp"
 #include "magadcs/orbit/elements.hpp"

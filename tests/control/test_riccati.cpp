@@ -32,9 +32,9 @@
 #include <thread>
 #include <vector>
 
-#include "magadcs/control/design.hpp"
-#include "magadcs/control/linear_model.hpp"
-#include "magadcs/control/riccati.hpp"
+#include "magadcs/design/design.hpp"
+#include "magadcs/design/linear_model.hpp"
+#include "magadcs/design/riccati.hpp"
 #include "magadcs/error.hpp"
 #include "magadcs/field/dipole.hpp"
 #include "magadcs/field/loaders.hpp"
@@ -735,17 +735,21 @@ TEST(RiccatiErrors, EquatorialOrbitInAxialDipoleIsNotStabilisable) {
 
 // The campaign: 1000 random designs of the thesis's scale and 200 of a CubeSat's (random_design),
 // all against scipy. About a minute (most of it the 40-digit residuals of the reference); run with
-// MAGADCS_CARE_CAMPAIGN=1 build/.../magadcs_tests --gtest_filter='RiccatiCampaign.*'.
-// Tolerance 1e-8 relative in S as in RandomDesigns below.
+// MAGADCS_CARE_CAMPAIGN=1 build/.../magadcs_tests --gtest_filter='RiccatiCampaign.*' (and
+// MAGADCS_CARE_SEED=N for another draw). Tolerance 1e-8 relative in S as in RandomDesigns below.
 TEST(RiccatiCampaign, ThousandRandomDesigns) {
   const char* on = std::getenv("MAGADCS_CARE_CAMPAIGN");
   if (on == nullptr || std::string(on) != "1")
     GTEST_SKIP() << "the CARE campaign (1200 designs against scipy, ~1 min) runs with MAGADCS_CARE_CAMPAIGN=1";
   MAGADCS_REQUIRE_SCIPY();
-  const std::vector<DesignCase> cases = random_designs(kDesignSeed, 1000, 200);
+  // MAGADCS_CARE_SEED draws a fresh campaign (the default seed is the one the sample comes from)
+  const char* seed_text = std::getenv("MAGADCS_CARE_SEED");
+  const std::uint64_t seed = seed_text != nullptr ? std::stoull(seed_text) : kDesignSeed;
+  const std::vector<DesignCase> cases = random_designs(seed, 1000, 200);
   const std::vector<CareProblem> problems = problems_of(cases);
   const std::vector<nlohmann::json> refs = scipy_references(cases, problems);
   ASSERT_EQ(refs.size(), cases.size()) << "care_reference.py --solve failed";
+  std::cout << "[ measured ] campaign seed " << seed << "\n";
   const auto t0 = std::chrono::steady_clock::now();
   const DesignStats st = against_scipy(cases, problems, refs);
   const double us =

@@ -15,8 +15,8 @@
 #include <limits>
 #include <numbers>
 
-#include "magadcs/control/design.hpp"
-#include "magadcs/control/robustness.hpp"
+#include "magadcs/design/design.hpp"
+#include "magadcs/design/robustness.hpp"
 #include "magadcs/error.hpp"
 #include "magadcs/field/loaders.hpp"
 #include "magadcs/orbit/elements.hpp"

@@ -9,7 +9,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "magadcs/control/design.hpp"
+#include "magadcs/design/design.hpp"
 #include "magadcs/field/loaders.hpp"
 #include "magadcs/orbit/elements.hpp"
 #include "magadcs/reproduce/thesis.hpp"

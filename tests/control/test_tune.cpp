@@ -4,7 +4,7 @@
 #include <cmath>
 #include <iostream>
 
-#include "magadcs/control/tune.hpp"
+#include "magadcs/design/tune.hpp"
 #include "magadcs/error.hpp"
 #include "magadcs/io/scenario.hpp"
 #include "magadcs/reproduce/thesis.hpp"

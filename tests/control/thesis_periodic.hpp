@@ -12,7 +12,7 @@
 #include <functional>
 #include <vector>
 
-#include "magadcs/control/floquet.hpp"
+#include "magadcs/design/floquet.hpp"
 
 namespace magadcs_test {
 

@@ -64,7 +64,10 @@ TEST(Scenario, EveryExampleLoads) {
   int n = 0;
   for (const auto& e : std::filesystem::recursive_directory_iterator(test::source_path("examples"))) {
     if (e.path().extension() != ".yaml") continue;
-    EXPECT_NO_THROW((void)load_scenario(e.path().string())) << e.path();
+    if (e.path().parent_path().filename() == "requirements")  // magadcs tune's requirements files
+      EXPECT_NO_THROW((void)load_requirements(e.path().string())) << e.path();
+    else
+      EXPECT_NO_THROW((void)load_scenario(e.path().string())) << e.path();
     ++n;
   }
   EXPECT_GE(n, 6);

@@ -9,8 +9,8 @@
 #include <string>
 
 #include "magadcs/control/controller.hpp"
-#include "magadcs/control/design.hpp"
-#include "magadcs/control/tune.hpp"
+#include "magadcs/design/design.hpp"
+#include "magadcs/design/tune.hpp"
 #include "magadcs/sim/simulator.hpp"
 
 namespace magadcs::io {

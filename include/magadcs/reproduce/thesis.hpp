@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "magadcs/control/design.hpp"
+#include "magadcs/design/design.hpp"
 #include "magadcs/io/scenario.hpp"
 #include "magadcs/sim/simulator.hpp"
 

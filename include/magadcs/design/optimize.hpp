@@ -35,7 +35,7 @@
 #include <memory>
 #include <string>
 
-#include "magadcs/control/floquet.hpp"
+#include "magadcs/design/floquet.hpp"
 
 namespace magadcs::control {
 

@@ -50,7 +50,7 @@
 // on the detectable problems of the thesis.
 //
 // Thread safety: no static mutable state.
-#include "magadcs/control/periodic_riccati.hpp"
+#include "magadcs/design/periodic_riccati.hpp"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>

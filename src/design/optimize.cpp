@@ -3,7 +3,7 @@
 // One cost evaluation: q = exp(p); S, K from the CARE of (F, G-bar, diag(q), R) (eq. 5.43-5.44,
 // K = +R^-1 G-bar^T S, thesis-errata item 3); the monodromy of x' = (F - G(t) K) x (eq. 5.46-
 // 5.48) from the sampled G; J = sum |mu_i|^2 (sec. 5.2.4).
-#include "magadcs/control/optimize.hpp"
+#include "magadcs/design/optimize.hpp"
 
 #include <algorithm>
 #include <array>
@@ -13,7 +13,7 @@
 #include <utility>
 #include <vector>
 
-#include "magadcs/control/riccati.hpp"
+#include "magadcs/design/riccati.hpp"
 #include "magadcs/error.hpp"
 
 namespace magadcs::control {

@@ -1,5 +1,5 @@
 // The linearised equations (thesis sec. 5.1.3-5.1.6): F, G(t), G-bar. See linear_model.hpp.
-#include "magadcs/control/linear_model.hpp"
+#include "magadcs/design/linear_model.hpp"
 
 #include <boost/math/quadrature/gauss.hpp>
 #include <cmath>

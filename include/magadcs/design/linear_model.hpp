@@ -32,7 +32,7 @@
 
 #include "magadcs/attitude/equilibrium.hpp"
 #include "magadcs/control/actuation.hpp"
-#include "magadcs/control/floquet.hpp"
+#include "magadcs/design/floquet.hpp"
 #include "magadcs/orbit/kepler.hpp"
 #include "magadcs/sim/simulator.hpp"
 

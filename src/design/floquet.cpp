@@ -11,7 +11,7 @@
 // Fast path (A(t) = F - G(t) K of the attitude models, eq. 5.34 and 5.37): when F's upper rows
 // are [0 1] and G's upper three rows vanish at every node, the upper half of A(t) M is the
 // lower half of M for any M, so each product costs the lower 3 x 6 block only (half the work).
-#include "magadcs/control/floquet.hpp"
+#include "magadcs/design/floquet.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>

@@ -26,7 +26,7 @@
 #include <string>
 #include <vector>
 
-#include "magadcs/control/design.hpp"
+#include "magadcs/design/design.hpp"
 #include "magadcs/sim/simulator.hpp"
 
 namespace magadcs::control {

@@ -1,5 +1,5 @@
 // Design for a scenario (thesis fig. 5.2): linear model -> gain -> Floquet -> linear runs.
-#include "magadcs/control/design.hpp"
+#include "magadcs/design/design.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>

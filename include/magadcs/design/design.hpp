@@ -17,11 +17,11 @@
 #include <string>
 
 #include "magadcs/control/controller.hpp"
-#include "magadcs/control/floquet.hpp"
-#include "magadcs/control/linear_model.hpp"
+#include "magadcs/design/floquet.hpp"
+#include "magadcs/design/linear_model.hpp"
 #include "magadcs/control/periodic_lqr.hpp"
-#include "magadcs/control/periodic_riccati.hpp"
-#include "magadcs/control/riccati.hpp"
+#include "magadcs/design/periodic_riccati.hpp"
+#include "magadcs/design/riccati.hpp"
 #include "magadcs/sim/simulator.hpp"
 
 namespace magadcs::control {

@@ -79,7 +79,7 @@
 // half plane does not prevent a stabilising solution (the LQR then mirrors it); it is returned.
 //
 // Thread safety: no static mutable state; SLICOT, LAPACK (reference) and BLAS keep none either.
-#include "magadcs/control/riccati.hpp"
+#include "magadcs/design/riccati.hpp"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>

@@ -1,5 +1,5 @@
 // The nonlinear capture angle (robustness.hpp).
-#include "magadcs/control/robustness.hpp"
+#include "magadcs/design/robustness.hpp"
 
 #include <algorithm>
 #include <atomic>

@@ -1,5 +1,5 @@
 // Requirement-driven tuning. See tune.hpp.
-#include "magadcs/control/tune.hpp"
+#include "magadcs/design/tune.hpp"
 
 #include <algorithm>
 #include <chrono>
