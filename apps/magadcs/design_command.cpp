@@ -176,6 +176,24 @@ void write_atomically(const std::string& path, const std::string& text) {
   std::filesystem::rename(tmp, path);
 }
 
+// A flow-style YAML sequence of numbers.
+template <class V>
+YAML::Node flow_list(const V& v, int n) {
+  YAML::Node q(YAML::NodeType::Sequence);
+  for (int i = 0; i < n; ++i) q.push_back(v[i]);
+  q.SetStyle(YAML::EmitterStyle::Flow);
+  return q;
+}
+
+// The scenario file's YAML with its name suffixed, as text (10 significant digits).
+std::string scenario_text(YAML::Node root, const std::string& suffix) {
+  if (root["name"].IsDefined()) root["name"] = root["name"].as<std::string>() + suffix;
+  YAML::Emitter em;
+  em.SetDoublePrecision(10);
+  em << root;
+  return em.c_str();
+}
+
 // magadcs optimize on a P-D scenario: the 18 (or 6 diagonal) gains on the Floquet cost.
 template <class Args>
 int optimize_pd(const Args& a, const io::LoadedScenario& ls) {
@@ -225,15 +243,12 @@ int optimize_pd(const Args& a, const io::LoadedScenario& ls) {
   };
   root["controller"]["Kp"] = rows(r.Kp);
   root["controller"]["Kd"] = rows(r.Kd);
-  if (root["name"].IsDefined()) root["name"] = root["name"].as<std::string>() + "-optimized";
-  YAML::Emitter em;
-  em.SetDoublePrecision(10);
-  em << root;
+  const std::string body = scenario_text(root, "-optimized");
   std::ostringstream text;
   text << "# " << a.scenario << " with P-D gains optimised by magadcs optimize --gains " << a.gains
        << " (thesis sec. 7.3):\n# cost " << r.cost0 << " -> " << r.cost << ", spectral radius "
        << r.floquet0.spectral_radius << " -> " << r.floquet.spectral_radius << "\n"
-       << em.c_str() << "\n";
+       << body << "\n";
   write_atomically(a.out, text.str());
   std::cerr << "wrote " << a.out << "\n";
   return 0;
@@ -448,14 +463,8 @@ std::function<int()> add_optimize_command(CLI::App& app) {
     print_matrix(std::cout, "K:", r.K);
     // the input scenario with the optimised Q
     YAML::Node root = YAML::LoadFile(a->scenario);
-    YAML::Node q(YAML::NodeType::Sequence);
-    for (int i = 0; i < 6; ++i) q.push_back(r.q_diag[i]);
-    q.SetStyle(YAML::EmitterStyle::Flow);
-    root["controller"]["Q"] = q;
-    if (root["name"].IsDefined()) root["name"] = root["name"].as<std::string>() + "-optimized";
-    YAML::Emitter em;
-    em.SetDoublePrecision(10);
-    em << root;
+    root["controller"]["Q"] = flow_list(r.q_diag, 6);
+    const std::string body = scenario_text(root, "-optimized");
     std::ostringstream text;
     const std::string how = constrained ? "--peak-moment-limit-Am2 " + fmt(a->peak_moment_limit) +
                                               " --constraint-orbits " + std::to_string(a->constraint_orbits) +
@@ -464,7 +473,7 @@ std::function<int()> add_optimize_command(CLI::App& app) {
     text << "# " << a->scenario << " with Q optimised by magadcs optimize " << how
          << " (thesis sec. 5.2.4):\n# cost " << r.cost0 << " -> " << r.cost << ", spectral radius "
          << r.floquet0.spectral_radius << " -> " << r.floquet.spectral_radius << "\n"
-         << em.c_str() << "\n";
+         << body << "\n";
     write_atomically(a->out, text.str());
     std::cerr << "wrote " << a->out << "\n";
     return 0;
@@ -529,32 +538,19 @@ std::function<int()> add_tune_command(CLI::App& app) {
     std::cout << (r.all_met ? "all requirements met" : "NOT all requirements met: the best design found is written") << "\n";
     YAML::Node root = YAML::LoadFile(a->scenario);
     if (r.spec.kind == control::LawKind::pd) {
-      YAML::Node kp(YAML::NodeType::Sequence), kd(YAML::NodeType::Sequence);
-      for (int i = 0; i < 3; ++i) {
-        kp.push_back(r.spec.Kp(i, i));
-        kd.push_back(r.spec.Kd(i, i));
-      }
-      kp.SetStyle(YAML::EmitterStyle::Flow);
-      kd.SetStyle(YAML::EmitterStyle::Flow);
-      root["controller"]["Kp"] = kp;
-      root["controller"]["Kd"] = kd;
+      root["controller"]["Kp"] = flow_list(Eigen::Vector3d(r.spec.Kp.diagonal()), 3);
+      root["controller"]["Kd"] = flow_list(Eigen::Vector3d(r.spec.Kd.diagonal()), 3);
     } else {
-      YAML::Node q(YAML::NodeType::Sequence);
-      for (int i = 0; i < 6; ++i) q.push_back(r.spec.Q(i, i));
-      q.SetStyle(YAML::EmitterStyle::Flow);
-      root["controller"]["Q"] = q;
+      root["controller"]["Q"] = flow_list(control::Vec6(r.spec.Q.diagonal()), 6);
     }
-    if (root["name"].IsDefined()) root["name"] = root["name"].as<std::string>() + "-tuned";
-    YAML::Emitter em;
-    em.SetDoublePrecision(10);
-    em << root;
+    const std::string body = scenario_text(root, "-tuned");
     std::ostringstream text;
     text << "# " << a->scenario << " tuned by magadcs tune -r " << a->requirements << ": "
          << (r.all_met ? "all requirements met" : "NOT all requirements met") << "\n";
     for (const control::RequirementCheck& c : r.checks)
       text << "#   " << c.name << ": " << c.result << " " << c.unit << " (limit " << c.limit << ")"
            << (c.met ? "" : " NOT MET") << "\n";
-    text << em.c_str() << "\n";
+    text << body << "\n";
     write_atomically(a->out, text.str());
     std::cerr << "wrote " << a->out << "\n";
     return r.all_met ? 0 : 1;

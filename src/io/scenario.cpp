@@ -143,6 +143,18 @@ void check_weight(const Reader& rd, const YAML::Node& n, const std::string& path
     rd.fail(n, path, "must be positive semi-definite (smallest eigenvalue " + std::to_string(lo) + ")");
 }
 
+// The document of a YAML file (what names the kind of file in the message for an empty one).
+YAML::Node parse_yaml(const std::string& text, const std::string& source, const std::string& what) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw Error(source + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
+  }
+  if (!root.IsDefined() || root.IsNull()) throw Error(source + ": the " + what + " file is empty");
+  return root;
+}
+
 control::DesignSpec read_controller(const Reader& rd, const YAML::Node& n) {
   control::DesignSpec spec;
   if (!n.IsDefined() || n.IsNull()) return spec;
@@ -210,14 +222,8 @@ control::DesignSpec read_controller(const Reader& rd, const YAML::Node& n) {
 
 LoadedScenario parse_scenario(const std::string& text, const std::string& source,
                               const std::string& base_dir) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw Error(source + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
-  }
+  const YAML::Node root = parse_yaml(text, source, "scenario");
   const Reader rd(source);
-  if (!root.IsDefined() || root.IsNull()) throw Error(source + ": the scenario file is empty");
   rd.keys(root, "",
           {"name", "epoch", "spacecraft", "orbit", "field", "attitude", "controller", "integrator",
            "duration_s", "duration_orbits", "output_step_s", "settling", "gravity_gradient", "conventions"});
@@ -475,14 +481,8 @@ LoadedScenario parse_scenario(const std::string& text, const std::string& source
 }
 
 control::Requirements parse_requirements(const std::string& text, const std::string& source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw Error(source + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
-  }
+  const YAML::Node root = parse_yaml(text, source, "requirements");
   const Reader rd(source);
-  if (!root.IsDefined() || root.IsNull()) throw Error(source + ": the requirements file is empty");
   rd.keys(root, "", {"settle", "peak_moment_Am2", "mean_power", "floquet_radius_max"});
   control::Requirements r;
   const auto per_axis = [&](const YAML::Node& n, const std::string& path) -> Eigen::Vector3d {
