@@ -20,8 +20,11 @@ Inertia::Inertia(const Eigen::Matrix3d& I, const std::string& what) : I_(I) {
   const Eigen::Matrix3d S = 0.5 * (I + I.transpose());
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(S, Eigen::EigenvaluesOnly);
   const Eigen::Vector3d& J = es.eigenvalues();  // ascending
-  if (!(J[0] > 0.0))
-    throw Error(what + ": inertia matrix is not positive definite (a principal moment is <= 0)");
+  // positive definite to the rounding of the eigen-solver: a rank-deficient inertia (a rod's)
+  // computes as a smallest moment of a few eps times the largest, of either sign
+  if (!(J[0] > 1e-12 * std::abs(J[2])))
+    throw Error(what + ": inertia matrix is not positive definite (a principal moment is <= 0, or below 1e-12 of "
+                       "the largest: singular)");
   if (J[0] + J[1] < J[2] * (1.0 - 1e-9)) {
     throw Error(what + ": principal moments " + std::to_string(J[0]) + ", " + std::to_string(J[1]) + ", " +
                 std::to_string(J[2]) +

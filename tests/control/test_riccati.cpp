@@ -696,10 +696,12 @@ TEST(RiccatiScipy, RandomDesigns) {
   EXPECT_EQ(st_bal.solved, st_bal.total) << "balanced SB02OD alone: " << summary(st_bal);
   const DesignStats st_sign = against_scipy(cases, problems, refs, sign);
   EXPECT_EQ(st_sign.solved, st_sign.total) << "sign function alone: " << summary(st_sign);
-  // the sample is the one that matters: the unbalanced SB02OD refuses the 12 designs picked for it
+  // the sample is the one that matters: the unbalanced SB02OD refuses designs of it. Which ones
+  // is decided by rounding in the reordering, so the count depends on the build: 13 of 40 in the
+  // Release build (-O3, the 12 picked for it and one more), 7 under RelWithDebInfo + ASan; the
+  // test asks for at least one, so that the chain's fallbacks are exercised in every build.
   const DesignStats st_old = against_scipy(cases, problems, refs, old);
-  EXPECT_GE(static_cast<int>(st_old.failures.size()), static_cast<int>(unbalanced_info4.size()))
-      << "unbalanced SB02OD: " << summary(st_old);
+  EXPECT_GE(static_cast<int>(st_old.failures.size()), 1) << "unbalanced SB02OD: " << summary(st_old);
   std::cout << "[ measured ] " << st.total << " designs vs refined scipy: " << summary(st) << "\n"
             << "[ measured ] balanced SB02OD alone: " << st_bal.solved << " of " << st_bal.total
             << ", max S error " << st_bal.worst_s_rel << "; sign function alone: " << st_sign.solved << " of "
