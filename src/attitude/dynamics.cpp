@@ -21,7 +21,9 @@ Inertia::Inertia(const Eigen::Matrix3d& I, const std::string& what) : I_(I) {
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(S, Eigen::EigenvaluesOnly);
   const Eigen::Vector3d& J = es.eigenvalues();  // ascending
   // positive definite to the rounding of the eigen-solver: a rank-deficient inertia (a rod's)
-  // computes as a smallest moment of a few eps times the largest, of either sign
+  // computes as a smallest moment of a few eps times the largest, of either sign, so "not
+  // positive definite" (the header's word) means a smallest principal moment at most 1e-12 of
+  // the largest
   if (!(J[0] > 1e-12 * std::abs(J[2])))
     throw Error(what + ": inertia matrix is not positive definite (a principal moment is <= 0, or below 1e-12 of "
                        "the largest: singular)");

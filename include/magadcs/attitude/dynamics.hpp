@@ -10,8 +10,7 @@ namespace magadcs {
 class Inertia {
  public:
   // Throws Error naming `what` when I is not finite, not symmetric (to 1e-9 of its largest
-  // entry), not positive definite (smallest principal moment above 1e-12 of the largest: a
-  // singular one fails), or its principal moments break the triangle inequality
+  // entry), not positive definite, or its principal moments break the triangle inequality
   // (J1 + J2 >= J3 for every ordering, to 1e-9 relative) that every real body satisfies.
   explicit Inertia(const Eigen::Matrix3d& I_kgm2, const std::string& what = "inertia");
   static Inertia diagonal(double I1, double I2, double I3) {
