@@ -41,6 +41,7 @@
 #include "magadcs/design/periodic_riccati.hpp"
 #include "magadcs/design/riccati.hpp"
 #include "magadcs/error.hpp"
+#include "magadcs/io/json_matrix.hpp"
 #include "magadcs/field/loaders.hpp"
 #include "magadcs/orbit/elements.hpp"
 #include "support.hpp"
@@ -88,23 +89,6 @@ nlohmann::json reference(const std::string& mode, const nlohmann::json& input) {
   return out.empty() ? nlohmann::json() : nlohmann::json::parse(out);
 }
 
-MatrixXd to_matrix(const nlohmann::json& j) {
-  MatrixXd M(static_cast<Eigen::Index>(j.size()), static_cast<Eigen::Index>(j.at(0).size()));
-  for (Eigen::Index i = 0; i < M.rows(); ++i)
-    for (Eigen::Index k = 0; k < M.cols(); ++k)
-      M(i, k) = j.at(static_cast<std::size_t>(i)).at(static_cast<std::size_t>(k)).get<double>();
-  return M;
-}
-
-nlohmann::json to_json(const MatrixXd& M) {
-  nlohmann::json j = nlohmann::json::array();
-  for (Eigen::Index i = 0; i < M.rows(); ++i) {
-    std::vector<double> row(static_cast<std::size_t>(M.cols()));
-    for (Eigen::Index k = 0; k < M.cols(); ++k) row[static_cast<std::size_t>(k)] = M(i, k);
-    j.push_back(row);
-  }
-  return j;
-}
 
 Eigen::Matrix2d rot(double th) {
   Eigen::Matrix2d R;
@@ -155,9 +139,9 @@ TEST(PeriodicRiccati, RotatedSystemMatchesRotatedScipyCare) {
   const Rotated s;
   const MatrixXd Q = MatrixXd::Identity(2, 2), R = MatrixXd::Identity(1, 1);
   const nlohmann::json ref = reference(
-      "--care", {{"A", to_json(s.A0)}, {"B", to_json(MatrixXd(s.B0))}, {"Q", to_json(Q)}, {"R", to_json(R)}});
+      "--care", {{"A", io::matrix_json(s.A0)}, {"B", io::matrix_json(MatrixXd(s.B0))}, {"Q", io::matrix_json(Q)}, {"R", io::matrix_json(R)}});
   ASSERT_TRUE(ref.contains("P")) << "periodic_riccati_reference.py --care failed";
-  const MatrixXd P0 = to_matrix(ref.at("P"));
+  const MatrixXd P0 = io::matrix_from_json(ref.at("P"));
 
   const double t0 = 0.3;  // not a multiple of anything
   const auto start = std::chrono::steady_clock::now();
@@ -276,7 +260,7 @@ TEST(PeriodicRiccati, TimeVaryingSystemMatchesScipyOde) {
   const PeriodicRiccatiResult r = solve_periodic_riccati(A, B, Q, R, 0.0, 2 * M_PI);
   double worst = 0.0;
   for (std::size_t i = 0; i < times.size(); ++i) {
-    const MatrixXd P_ref = to_matrix(ref.at("P").at(i));
+    const MatrixXd P_ref = io::matrix_from_json(ref.at("P").at(i));
     worst = std::max(worst, (r.P_at(times[i]) - P_ref).norm() / P_ref.norm());
   }
   EXPECT_LT(worst, kScipyRelTol);

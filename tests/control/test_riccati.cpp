@@ -36,6 +36,7 @@
 #include "magadcs/design/linear_model.hpp"
 #include "magadcs/design/riccati.hpp"
 #include "magadcs/error.hpp"
+#include "magadcs/io/json_matrix.hpp"
 #include "magadcs/field/dipole.hpp"
 #include "magadcs/field/loaders.hpp"
 #include "magadcs/orbit/elements.hpp"
@@ -77,23 +78,6 @@ std::string script() {
   return "/usr/bin/python3 '" + test::source_path("tests/control/care_reference.py") + "'";
 }
 
-MatrixXd to_matrix(const nlohmann::json& j) {
-  MatrixXd M(static_cast<Eigen::Index>(j.size()), static_cast<Eigen::Index>(j.at(0).size()));
-  for (Eigen::Index i = 0; i < M.rows(); ++i)
-    for (Eigen::Index k = 0; k < M.cols(); ++k)
-      M(i, k) = j.at(static_cast<std::size_t>(i)).at(static_cast<std::size_t>(k)).get<double>();
-  return M;
-}
-
-nlohmann::json to_json(const MatrixXd& M) {
-  nlohmann::json j = nlohmann::json::array();
-  for (Eigen::Index i = 0; i < M.rows(); ++i) {
-    std::vector<double> row(static_cast<std::size_t>(M.cols()));
-    for (Eigen::Index k = 0; k < M.cols(); ++k) row[static_cast<std::size_t>(k)] = M(i, k);
-    j.push_back(row);
-  }
-  return j;
-}
 
 // The residual of eq. 5.43 (S-dot = 0) recomputed here, independently of the solver's own figure.
 double residual_rel(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, const MatrixXd& R,
@@ -147,8 +131,8 @@ TEST(RiccatiScipy, RandomSystems) {
   int rank_deficient = 0, fewer_inputs = 0, ill = 0;
   for (const auto& s : systems) {
     const std::string name = s.at("name").get<std::string>();
-    const MatrixXd A = to_matrix(s.at("A")), B = to_matrix(s.at("B")), Q = to_matrix(s.at("Q")),
-                   R = to_matrix(s.at("R")), S_ref = to_matrix(s.at("S"));
+    const MatrixXd A = io::matrix_from_json(s.at("A")), B = io::matrix_from_json(s.at("B")), Q = io::matrix_from_json(s.at("Q")),
+                   R = io::matrix_from_json(s.at("R")), S_ref = io::matrix_from_json(s.at("S"));
     ASSERT_LT(s.at("scipy_residual_rel").get<double>(), kResidualTol) << name << ": the reference itself";
     ASSERT_LE(s.at("condition").get<double>() * std::numeric_limits<double>::epsilon(), 1e-10)
         << name << ": too ill-conditioned for 1e-8";
@@ -217,10 +201,10 @@ TEST(RiccatiScipy, ThesisLike6x6) {
   const Thesis6 t = thesis_system();
   nlohmann::json in;
   in["systems"] = {{{"name", "thesis6"},
-                    {"A", to_json(t.A)},
-                    {"B", to_json(t.B)},
-                    {"Q", to_json(t.Q)},
-                    {"R", to_json(t.R)}}};
+                    {"A", io::matrix_json(t.A)},
+                    {"B", io::matrix_json(t.B)},
+                    {"Q", io::matrix_json(t.Q)},
+                    {"R", io::matrix_json(t.R)}}};
   const std::string fin = testing::TempDir() + "/magadcs_care_thesis6.json";
   std::ofstream(fin) << in.dump();
   int status = 0;
@@ -228,7 +212,7 @@ TEST(RiccatiScipy, ThesisLike6x6) {
   ASSERT_EQ(status, 0) << "care_reference.py --solve failed";
   const nlohmann::json s = nlohmann::json::parse(out).at("systems").at(0);
   const double cond = s.at("condition").get<double>();
-  const Agreement a = compare("thesis6", t.A, t.B, t.Q, t.R, to_matrix(s.at("S")));
+  const Agreement a = compare("thesis6", t.A, t.B, t.Q, t.R, io::matrix_from_json(s.at("S")));
   const CareResult r = solve_care(t.A, t.B, t.Q, t.R);
   double slowest = -1e300;
   for (Eigen::Index k = 0; k < 6; ++k) slowest = std::max(slowest, r.closed_loop_eigenvalues(k).real());
@@ -586,10 +570,10 @@ std::vector<nlohmann::json> scipy_references(const std::vector<DesignCase>& case
   in["systems"] = nlohmann::json::array();
   for (std::size_t k = 0; k < cases.size(); ++k)
     in["systems"].push_back({{"name", cases[k].name},
-                             {"A", to_json(problems[k].A)},
-                             {"B", to_json(problems[k].B)},
-                             {"Q", to_json(problems[k].Q)},
-                             {"R", to_json(problems[k].R)}});
+                             {"A", io::matrix_json(problems[k].A)},
+                             {"B", io::matrix_json(problems[k].B)},
+                             {"Q", io::matrix_json(problems[k].Q)},
+                             {"R", io::matrix_json(problems[k].R)}});
   const std::string fin = testing::TempDir() + "/magadcs_care_designs.json";
   {
     std::ofstream f(fin);
@@ -625,7 +609,7 @@ DesignStats against_scipy(const std::vector<DesignCase>& cases, const std::vecto
       st.failures.push_back(cases[k].name + ": " + e.what());
       continue;
     }
-    const MatrixXd S_ref = to_matrix(ref.at("S"));
+    const MatrixXd S_ref = io::matrix_from_json(ref.at("S"));
     const double s_rel = (r.S - S_ref).norm() / S_ref.norm();
     const MatrixXd K_ref = p.R.llt().solve(p.B.transpose() * S_ref);
     const double k_rel = (r.K - K_ref).norm() / K_ref.norm();

@@ -2,6 +2,7 @@
 // command line's and the report's JSON files. Header only: include it where nlohmann-json is.
 #pragma once
 
+#include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
 namespace magadcs::io {
@@ -16,6 +17,16 @@ nlohmann::json matrix_json(const M& m) {
     rows.push_back(r);
   }
   return rows;
+}
+
+// The inverse: an array of equal rows of numbers as a matrix (nlohmann's type_error for
+// anything else; .at() checks the bounds).
+inline Eigen::MatrixXd matrix_from_json(const nlohmann::json& rows) {
+  Eigen::MatrixXd m(static_cast<Eigen::Index>(rows.size()), rows.empty() ? 0 : static_cast<Eigen::Index>(rows.at(0).size()));
+  for (Eigen::Index i = 0; i < m.rows(); ++i)
+    for (Eigen::Index j = 0; j < m.cols(); ++j)
+      m(i, j) = rows.at(static_cast<std::size_t>(i)).at(static_cast<std::size_t>(j)).get<double>();
+  return m;
 }
 
 }  // namespace magadcs::io
