@@ -161,11 +161,17 @@ void print_design(std::ostream& os, const io::LoadedScenario& ls, const control:
 }
 
 
-// Writes text to path through a temporary file and a rename (no half-written file).
-void write_atomically(const std::string& path, const std::string& text) {
+// An output file's name before any work: its folder exists and it is not a folder itself.
+void check_output_file(const std::string& path) {
   const std::filesystem::path p(path);
   if (p.has_parent_path() && !std::filesystem::is_directory(p.parent_path()))
     throw Error(path + ": the folder " + p.parent_path().string() + " does not exist");
+  if (std::filesystem::is_directory(p)) throw Error(path + ": is a folder; give a file name");
+}
+
+// Writes text to path through a temporary file and a rename (no half-written file).
+void write_atomically(const std::string& path, const std::string& text) {
+  check_output_file(path);
   const std::string tmp = path + ".tmp";
   {
     std::ofstream f(tmp);
@@ -506,12 +512,7 @@ std::function<int()> add_tune_command(CLI::App& app) {
       throw Error("--max-time-s " + fmt(a->max_time_s) + ": must be positive and finite");
     const io::LoadedScenario ls = io::load_scenario(a->scenario);
     const control::Requirements req = io::load_requirements(a->requirements);
-    {  // the output's folder before the work, not after
-      const std::filesystem::path p(a->out);
-      if (p.has_parent_path() && !std::filesystem::is_directory(p.parent_path()))
-        throw Error(a->out + ": the folder " + p.parent_path().string() + " does not exist");
-      if (std::filesystem::is_directory(p)) throw Error(a->out + ": is a folder; give a file name");
-    }
+    check_output_file(a->out);  // before the work, not after
     control::TuneOptions o;
     o.max_evaluations = a->max_evaluations;
     o.max_time_s = a->max_time_s;
