@@ -39,6 +39,30 @@ void validate_plates(std::span<const Plate> plates) {
   }
 }
 
+Surface::Surface(std::span<const Plate> plates) : n_(plates.size()) {
+  validate_plates(plates);
+  lanes_.resize((plates.size() + 3) / 4);
+  for (Lanes& l : lanes_) {
+    for (Lane* x : {&l.nx, &l.ny, &l.nz, &l.cx, &l.cy, &l.cz, &l.tx, &l.ty, &l.tz, &l.cd_A, &l.absorbed_A,
+                    &l.specular_2A, &l.diffuse_2A3}) {
+      x->setZero();  // padding: n = 0, so cos = 0 and the lane adds 0
+    }
+  }
+  for (std::size_t i = 0; i < plates.size(); ++i) {
+    const Plate& p = plates[i];
+    Lanes& l = lanes_[i / 4];
+    const Eigen::Index j = static_cast<Eigen::Index>(i % 4);
+    const Eigen::Vector3d t = p.cp_body_m.cross(p.normal_body);
+    l.nx[j] = p.normal_body.x(), l.ny[j] = p.normal_body.y(), l.nz[j] = p.normal_body.z();
+    l.cx[j] = p.cp_body_m.x(), l.cy[j] = p.cp_body_m.y(), l.cz[j] = p.cp_body_m.z();
+    l.tx[j] = t.x(), l.ty[j] = t.y(), l.tz[j] = t.z();
+    l.cd_A[j] = p.cd * p.area_m2;
+    l.absorbed_A[j] = (1.0 - p.specular) * p.area_m2;
+    l.specular_2A[j] = 2.0 * p.specular * p.area_m2;
+    l.diffuse_2A3[j] = 2.0 * p.diffuse * p.area_m2 / 3.0;
+  }
+}
+
 std::vector<Plate> box_plates(double lx_m, double ly_m, double lz_m, const Eigen::Vector3d& com_offset_body_m,
                               double cd, double specular, double diffuse) {
   const double L[3] = {lx_m, ly_m, lz_m};

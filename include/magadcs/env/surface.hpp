@@ -19,8 +19,8 @@
 //     P = P_1AU (1 AU / |r_sun - r_sat|)^2 nu,   P_1AU = 4.56e-6 N/m^2 (M&G sec. 3.4.1),
 // nu the shadow fraction (env/shadow.hpp); solar_radiation_pressure_Npm2 computes it.
 //
-// Hot path: the force functions allocate nothing and do not validate the plates (validate once
-// with validate_plates, which throws Error naming the plate index and the field).
+// Hot path: Surface holds the plates in the form the sums want and its force functions allocate
+// nothing (its constructor validates the plates: Error naming the plate index and the field).
 #pragma once
 
 #include <Eigen/Core>
@@ -63,58 +63,102 @@ inline double solar_radiation_pressure_Npm2(double sun_distance_m, double shadow
   return kSolarPressure1AU_Npm2 * q * q * shadow_fraction;
 }
 
-// Drag on the plates facing the flow (above). v_rel_body_mps: the spacecraft's velocity relative
-// to the air in body axes [m/s]; rho_kgpm3 the density. Zero for |v_rel| = 0.
+// The plates as the force functions read them: structure of arrays in lanes of four, with each
+// plate's products that do not change in flight precomputed, so that the sums over the plates
+// run as vector operations without branches (a plate turned away has cos clamped to 0 and adds
+// exactly 0). Built once; drag and srp allocate nothing. Padding lanes have n = 0 and add 0.
+class Surface {
+ public:
+  Surface() = default;
+  // Error (validate_plates) for a bad plate.
+  explicit Surface(std::span<const Plate> plates);
+
+  [[nodiscard]] std::size_t size() const { return n_; }
+
+  // Drag on the plates facing the flow (above). v_rel_body_mps: the spacecraft's velocity
+  // relative to the air in body axes [m/s]; rho_kgpm3 the density. Zero for |v_rel| = 0.
+  [[nodiscard]] ForceTorque drag(const Eigen::Vector3d& v_rel_body_mps, double rho_kgpm3) const {
+    const double v2 = v_rel_body_mps.squaredNorm();
+    if (!(v2 > 0.0)) return {};
+    return drag_along(v_rel_body_mps * (1.0 / std::sqrt(v2)), 0.5 * rho_kgpm3 * v2);
+  }
+  // The same from the flow's unit direction v_hat_body and the dynamic pressure q = rho |v|^2 / 2
+  // [Pa], for a caller that has them (the simulator: |v_rel| does not depend on the attitude,
+  // so neither square root nor quotient sits on the attitude's chain of operations).
+  [[nodiscard, gnu::always_inline]] ForceTorque drag_along(const Eigen::Vector3d& v_hat_body,
+                                                           double q_dyn_Pa) const {
+    // Every plate's force is along v_hat, F_p = -q cd A cos v_hat: the sums are F = (sum k_p)
+    // v_hat and, about the mass centre, (sum k_p cp_p) x v_hat, with k_p = cd A max(cos, 0).
+    Lane k = Lane::Zero(), mx = Lane::Zero(), my = Lane::Zero(), mz = Lane::Zero();
+    for (const Lanes& l : lanes_) {
+      const Lane c = (l.nx * v_hat_body.x() + l.ny * v_hat_body.y() + l.nz * v_hat_body.z()).max(0.0);
+      const Lane kp = c * l.cd_A;
+      k += kp, mx += kp * l.cx, my += kp * l.cy, mz += kp * l.cz;
+    }
+    const Eigen::Vector3d m(mx.sum(), my.sum(), mz.sum());
+    ForceTorque out;
+    out.force_body_N = (-q_dyn_Pa * k.sum()) * v_hat_body;
+    out.torque_body_Nm = (-q_dyn_Pa) * m.cross(v_hat_body);
+    return out;
+  }
+
+  // SRP on the plates facing the Sun (above). sun_dir_body: the direction from the spacecraft
+  // to the Sun, body axes (normalised here); pressure_Npm2: P at the spacecraft, shadow included.
+  [[nodiscard]] ForceTorque srp(const Eigen::Vector3d& sun_dir_body, double pressure_Npm2) const {
+    const double sn = sun_dir_body.norm();
+    if (!(sn > 0.0) || pressure_Npm2 == 0.0) return {};
+    return srp_along(sun_dir_body * (1.0 / sn), pressure_Npm2);
+  }
+  // The same from the unit vector s_hat_body to the Sun.
+  [[nodiscard, gnu::always_inline]] ForceTorque srp_along(const Eigen::Vector3d& s_hat_body,
+                                                          double pressure_Npm2) const {
+    const Eigen::Vector3d& s = s_hat_body;
+    // F_p = -P (a_p s + b_p n_p), a_p = A (1 - specular) cos, b_p = 2 A cos (specular cos +
+    // diffuse / 3), cos = max(n_p . s, 0): the sums are F = -P ((sum a_p) s + sum b_p n_p) and,
+    // about the mass centre, -P ((sum a_p cp_p) x s + sum b_p (cp_p x n_p)).
+    Lane a = Lane::Zero(), ax = Lane::Zero(), ay = Lane::Zero(), az = Lane::Zero();
+    Lane bnx = Lane::Zero(), bny = Lane::Zero(), bnz = Lane::Zero();
+    Lane btx = Lane::Zero(), bty = Lane::Zero(), btz = Lane::Zero();
+    for (const Lanes& l : lanes_) {
+      const Lane c = (l.nx * s.x() + l.ny * s.y() + l.nz * s.z()).max(0.0);
+      const Lane ap = c * l.absorbed_A;
+      const Lane bp = c * (c * l.specular_2A + l.diffuse_2A3);
+      a += ap, ax += ap * l.cx, ay += ap * l.cy, az += ap * l.cz;
+      bnx += bp * l.nx, bny += bp * l.ny, bnz += bp * l.nz;
+      btx += bp * l.tx, bty += bp * l.ty, btz += bp * l.tz;
+    }
+    const Eigen::Vector3d as(ax.sum(), ay.sum(), az.sum());
+    const Eigen::Vector3d bn(bnx.sum(), bny.sum(), bnz.sum()), bt(btx.sum(), bty.sum(), btz.sum());
+    ForceTorque out;
+    out.force_body_N = (-pressure_Npm2) * (a.sum() * s + bn);
+    out.torque_body_Nm = (-pressure_Npm2) * (as.cross(s) + bt);
+    return out;
+  }
+
+ private:
+  using Lane = Eigen::Array4d;
+  struct Lanes {
+    Lane nx, ny, nz;        // the unit normals
+    Lane cx, cy, cz;        // the centres of pressure [m]
+    Lane tx, ty, tz;        // cp x n [m]
+    Lane cd_A;              // cd A [m^2]
+    Lane absorbed_A;        // (1 - specular) A [m^2]: the part along s of absorbed and diffuse light
+    Lane specular_2A;       // 2 specular A [m^2]
+    Lane diffuse_2A3;       // 2 diffuse A / 3 [m^2]
+  };
+  std::vector<Lanes> lanes_;
+  std::size_t n_ = 0;
+};
+
+// Drag and SRP on a list of plates (validated, then as Surface::drag and Surface::srp). They
+// build a Surface at each call: for a few evaluations; a simulation holds one Surface.
 inline ForceTorque drag_force_torque(std::span<const Plate> plates, const Eigen::Vector3d& v_rel_body_mps,
                                      double rho_kgpm3) {
-  ForceTorque out;
-  const double v2 = v_rel_body_mps.squaredNorm();
-  if (!(v2 > 0.0)) return out;
-  const double v = std::sqrt(v2);
-  const Eigen::Vector3d v_hat = v_rel_body_mps * (1.0 / v);  // one quotient, not three
-  const double q = 0.5 * rho_kgpm3 * v2;  // dynamic pressure
-  // Every plate's force is along v_hat, F_p = k_p v_hat with k_p = -q cd A cos: the sums are
-  // F = (sum k_p) v_hat and, about the mass centre, (sum k_p cp_p) x v_hat, one cross product.
-  double k = 0.0;
-  Eigen::Vector3d m = Eigen::Vector3d::Zero();
-  for (const Plate& p : plates) {
-    const double c = p.normal_body.dot(v_hat);
-    if (c <= 0.0) continue;
-    const double kp = -q * p.cd * p.area_m2 * c;
-    k += kp;
-    m += kp * p.cp_body_m;
-  }
-  out.force_body_N = k * v_hat;
-  out.torque_body_Nm = m.cross(v_hat);
-  return out;
+  return Surface(plates).drag(v_rel_body_mps, rho_kgpm3);
 }
-
-// SRP on the plates facing the Sun (above). sun_dir_body: unit vector from the spacecraft to the
-// Sun, body axes (normalised here); pressure_Npm2: P at the spacecraft, shadow included.
 inline ForceTorque srp_force_torque(std::span<const Plate> plates, const Eigen::Vector3d& sun_dir_body,
                                     double pressure_Npm2) {
-  ForceTorque out;
-  const double sn = sun_dir_body.norm();
-  if (!(sn > 0.0) || pressure_Npm2 == 0.0) return out;
-  const Eigen::Vector3d s = sun_dir_body * (1.0 / sn);
-  // F_p = a_p s + b_p n_p, a_p = k (1 - specular), b_p = 2 k (specular cos + diffuse / 3),
-  // k = -P A cos: the sums are F = (sum a_p) s + sum b_p n_p and, about the mass centre,
-  // (sum a_p cp_p) x s + sum b_p (cp_p x n_p).
-  double a = 0.0;
-  Eigen::Vector3d as = Eigen::Vector3d::Zero(), bn = Eigen::Vector3d::Zero(), bt = Eigen::Vector3d::Zero();
-  for (const Plate& p : plates) {
-    const double c = p.normal_body.dot(s);
-    if (c <= 0.0) continue;
-    const double k = -pressure_Npm2 * p.area_m2 * c;
-    const double ap = k * (1.0 - p.specular), bp = k * 2.0 * (p.specular * c + p.diffuse / 3.0);
-    a += ap;
-    as += ap * p.cp_body_m;
-    bn += bp * p.normal_body;
-    bt += bp * p.cp_body_m.cross(p.normal_body);
-  }
-  out.force_body_N = a * s + bn;
-  out.torque_body_Nm = as.cross(s) + bt;
-  return out;
+  return Surface(plates).srp(sun_dir_body, pressure_Npm2);
 }
 
 // A rectangular box lx x ly x lz [m] centred on the geometric centre, as six plates with outward

@@ -22,7 +22,9 @@ struct OrbitStage {
   double a[3];              // gravitational acceleration in ECI [m/s^2] (eq. 3.12, or with J2)
   double B[3], B2;          // the geomagnetic field in ECI [T] and |B|^2 [T^2]
   double dB[3];             // dB/dt along the orbit in ECI [T/s] (only for a law that asks)
-  double v_rel[3], rho;     // the flow: velocity relative to the co-rotating air, ECI [m/s]; density [kg/m^3]
+  double rho;               // the air's density [kg/m^3]
+  double flow[3], q_dyn;    // the flow: unit vector of the velocity relative to the co-rotating air, ECI;
+                            // the dynamic pressure rho |v_rel|^2 / 2 [Pa]
   double sun[3];            // unit vector to the Sun in ECI
   double srp_Pa;            // solar radiation pressure at the spacecraft, shadow included [N/m^2]
   double sun_fraction;      // fraction of the Sun's disc seen (1 in sunlight, 0 in umbra)

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <span>
 
 #include "magadcs/env/shadow.hpp"
 #include "magadcs/env/sun.hpp"
@@ -41,22 +42,22 @@ class Sunlight {
   Shadow shadow_;
 };
 
-// Solar radiation pressure on the plates that face the Sun (env::srp_force_torque).
+// Solar radiation pressure on the plates that face the Sun (env::Surface::srp_along).
 class SolarRadiationPressure {
  public:
-  explicit SolarRadiationPressure(std::vector<env::Plate> plates) : plates_(std::move(plates)) {}
+  explicit SolarRadiationPressure(std::span<const env::Plate> plates) : surface_(plates) {}
 
   // Adds the torque [N m, body axes] to g (o.sun, o.srp_Pa set by Sunlight).
   [[gnu::always_inline]] void add_torque(const OrbitStage& o, const BodyStage& b, double* g) const {
     if (o.srp_Pa == 0.0) return;  // in umbra
     double s[3];
-    b.to_body(o.sun, s);
-    const env::ForceTorque ft = env::srp_force_torque(plates_, Eigen::Vector3d(s[0], s[1], s[2]), o.srp_Pa);
+    b.to_body(o.sun, s);  // a unit vector: R_bi is a rotation
+    const env::ForceTorque ft = surface_.srp_along(Eigen::Vector3d(s[0], s[1], s[2]), o.srp_Pa);
     g[0] += ft.torque_body_Nm.x(), g[1] += ft.torque_body_Nm.y(), g[2] += ft.torque_body_Nm.z();
   }
 
  private:
-  std::vector<env::Plate> plates_;
+  env::Surface surface_;
 };
 
 }  // namespace magadcs::sim::parts
