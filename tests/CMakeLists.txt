@@ -27,6 +27,7 @@ add_executable(magadcs_tests
   sim/test_disturbances.cpp
   sim/test_tle_orbit.cpp
   io/test_scenario.cpp
+  io/test_results.cpp
   control/test_control.cpp
   control/test_riccati.cpp
   control/test_periodic_riccati.cpp
@@ -50,3 +51,12 @@ gtest_discover_tests(magadcs_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 add_subdirectory(cli)
 add_subdirectory(report)
+
+# The long run (tests/long/long_run_test.py): 30 days of HokieSat with every disturbance, the
+# history's completeness and |q|, flat memory, and a SIGKILL halfway. Label `long`: the test
+# command runs it in the Release phase only (under the sanitizers it would take minutes and
+# their allocator would blur the memory figure).
+add_test(NAME long.hokiesat_30_days
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/long/long_run_test.py $<TARGET_FILE:magadcs_cli>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/long/hokiesat_30_days.yaml ${CMAKE_CURRENT_BINARY_DIR}/long_run)
+set_tests_properties(long.hokiesat_30_days PROPERTIES LABELS long TIMEOUT 900)

@@ -26,5 +26,5 @@ cmake -S "$root" -B "$root/build/asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInf
 cmake --build "$root/build/asan" -j "$jobs"
 phase "ASan + UBSan build"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir "$root/build/asan" --output-on-failure --no-tests=error -j "$jobs"
+  ctest --test-dir "$root/build/asan" --output-on-failure --no-tests=error -j "$jobs" -LE long
 phase "ASan + UBSan tests"

@@ -29,23 +29,27 @@ std::function<int()> add_simulate_command(CLI::App& app) {
       "Writes OUT/history.csv (one row per output sample: quaternion q_bo, Euler 1-2-3 angles, rates,\n"
       "field in body and orbital frames, commanded and applied moment, torques, pointing error) and\n"
       "OUT/summary.json (final error, settling time, peak and RMS moment, energy, wall time), then\n"
-      "prints the summary. Exit status 2 when the scenario is invalid; nothing is written then.");
+      "prints the summary. The rows stream to OUT/history.csv.partial while the run goes (whole rows,\n"
+      "so a killed run leaves the rows so far readable) and it becomes OUT/history.csv at the end.\n"
+      "Numbers are in their shortest round-trip form. Exit status 2 when the scenario is invalid;\n"
+      "nothing is written then.");
   return [a]() -> int {
     io::LoadedScenario ls = io::load_scenario(a->scenario);
-    io::check_results_folder(a->out);  // before the run, not after
+    io::ResultsWriter out(a->out, ls.scenario);  // checks the folder before the run, not after
     sim::Result r;
     if (a->model == "nonlinear") {
-      r = sim::simulate(ls.scenario, *ls.controller);
+      r = sim::simulate(ls.scenario, *ls.controller, &out);  // rows stream to the folder
     } else {
       control::DesignSpec spec = ls.design;
       spec.floquet_check = false;
       const control::Design d = control::design(ls.scenario, spec);
       r = control::simulate_linear(ls.scenario, d,
                                    a->model == "ltv" ? control::LinearKind::ltv : control::LinearKind::lti);
+      for (const sim::Sample& s : r.history) out.add(s);
     }
-    io::write_results(a->out, ls.scenario, r, ls.controller->name());
+    out.finish(ls.scenario, r, ls.controller->name());
     std::cout << io::summary_json(ls.scenario, r, ls.controller->name()) << "\n";
-    std::cerr << "wrote " << a->out << "/history.csv (" << r.history.size() << " rows) and " << a->out
+    std::cerr << "wrote " << a->out << "/history.csv (" << out.rows() << " rows) and " << a->out
               << "/summary.json\n";
     return 0;
   };

@@ -1,7 +1,13 @@
 #include "magadcs/io/results.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -15,48 +21,66 @@ namespace {
 
 constexpr double kRad2Deg = 180.0 / M_PI;
 
-void put(std::ostream& o, double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, ",%.10g", v);
-  o << buf;
+// Shortest round-trip form (std::to_chars): the text reads back as the same double.
+void put(std::string& o, double v) {
+  char buf[32];  // 24 characters at most: "-2.2250738585072014e-308"
+  buf[0] = ',';
+  const auto r = std::to_chars(buf + 1, buf + sizeof buf, v);
+  o.append(buf, r.ptr);
 }
-void put3(std::ostream& o, const Eigen::Vector3d& v, double scale = 1.0) {
+void put3(std::string& o, const Eigen::Vector3d& v, double scale = 1.0) {
   for (int i = 0; i < 3; ++i) put(o, v[i] * scale);
 }
 
+constexpr std::size_t kBlockBytes = 64 * 1024;
+
 }  // namespace
 
-void write_history_csv(std::ostream& o, const sim::Result& r) {
-  o << "t_s,q1_bo,q2_bo,q3_bo,q4_bo,roll_deg,pitch_deg,yaw_deg,"
-       "w1_bo_radps,w2_bo_radps,w3_bo_radps,w1_bi_radps,w2_bi_radps,w3_bi_radps,"
-       "B1_body_nT,B2_body_nT,B3_body_nT,B1_orbit_nT,B2_orbit_nT,B3_orbit_nT,"
-       "M1_cmd_Am2,M2_cmd_Am2,M3_cmd_Am2,M1_Am2,M2_Am2,M3_Am2,"
-       "g1_gg_Nm,g2_gg_Nm,g3_gg_Nm,g1_mag_Nm,g2_mag_Nm,g3_mag_Nm,pointing_error_deg,body_axes_error_deg,"
-       "g1_residual_Nm,g2_residual_Nm,g3_residual_Nm,g1_drag_Nm,g2_drag_Nm,g3_drag_Nm,g1_srp_Nm,g2_srp_Nm,g3_srp_Nm,"
-       "density_kgpm3,sun_fraction\n";
-  for (const auto& s : r.history) {
-    // %.6f, as ever, up to 1e15 s (sim/simulator.hpp's bounds keep runs far below), and never cut
-    o << (std::abs(s.t_s) < 1e15 ? format_fixed(s.t_s, 6) : format_round_trip(s.t_s));
-    const Eigen::Vector4d q = s.q_bo.coeffs();
-    for (int i = 0; i < 4; ++i) put(o, q[i]);
-    put3(o, s.euler123_rad, kRad2Deg);
-    put3(o, s.w_bo_radps);
-    put3(o, s.w_bi_radps);
-    put3(o, s.B_body_T, 1e9);
-    put3(o, s.B_orbit_T, 1e9);
-    put3(o, s.M_cmd_Am2);
-    put3(o, s.M_applied_Am2);
-    put3(o, s.torque_gg_Nm);
-    put3(o, s.torque_mag_Nm);
-    put(o, s.pointing_error_rad * kRad2Deg);
-    put(o, s.body_error_rad * kRad2Deg);
-    put3(o, s.torque_residual_Nm);
-    put3(o, s.torque_drag_Nm);
-    put3(o, s.torque_srp_Nm);
-    put(o, s.density_kgpm3);
-    put(o, s.sun_fraction);
-    o << "\n";
+const char* history_csv_header() {
+  return "t_s,q1_bo,q2_bo,q3_bo,q4_bo,roll_deg,pitch_deg,yaw_deg,"
+         "w1_bo_radps,w2_bo_radps,w3_bo_radps,w1_bi_radps,w2_bi_radps,w3_bi_radps,"
+         "B1_body_nT,B2_body_nT,B3_body_nT,B1_orbit_nT,B2_orbit_nT,B3_orbit_nT,"
+         "M1_cmd_Am2,M2_cmd_Am2,M3_cmd_Am2,M1_Am2,M2_Am2,M3_Am2,"
+         "g1_gg_Nm,g2_gg_Nm,g3_gg_Nm,g1_mag_Nm,g2_mag_Nm,g3_mag_Nm,pointing_error_deg,body_axes_error_deg,"
+         "g1_residual_Nm,g2_residual_Nm,g3_residual_Nm,g1_drag_Nm,g2_drag_Nm,g3_drag_Nm,g1_srp_Nm,g2_srp_Nm,g3_srp_Nm,"
+         "density_kgpm3,sun_fraction\n";
+}
+
+void append_history_row(std::string& o, const sim::Sample& s) {
+  {
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, s.t_s);
+    o.append(buf, r.ptr);
   }
+  const Eigen::Vector4d q = s.q_bo.coeffs();
+  for (int i = 0; i < 4; ++i) put(o, q[i]);
+  put3(o, s.euler123_rad, kRad2Deg);
+  put3(o, s.w_bo_radps);
+  put3(o, s.w_bi_radps);
+  put3(o, s.B_body_T, 1e9);
+  put3(o, s.B_orbit_T, 1e9);
+  put3(o, s.M_cmd_Am2);
+  put3(o, s.M_applied_Am2);
+  put3(o, s.torque_gg_Nm);
+  put3(o, s.torque_mag_Nm);
+  put(o, s.pointing_error_rad * kRad2Deg);
+  put(o, s.body_error_rad * kRad2Deg);
+  put3(o, s.torque_residual_Nm);
+  put3(o, s.torque_drag_Nm);
+  put3(o, s.torque_srp_Nm);
+  put(o, s.density_kgpm3);
+  put(o, s.sun_fraction);
+  o += '\n';
+}
+
+void write_history_csv(std::ostream& o, const sim::Result& r) {
+  o << history_csv_header();
+  std::string block;
+  for (const auto& s : r.history) {
+    append_history_row(block, s);
+    if (block.size() >= kBlockBytes) o << block, block.clear();
+  }
+  o << block;
 }
 
 std::string summary_json(const sim::Scenario& sc, const sim::Result& r, const std::string& controller) {
@@ -106,42 +130,105 @@ void check_results_folder(const std::string& dir) {
   if (!fs::is_directory(p, ec)) throw Error(dir + ": " + p.string() + " is not a folder");
 }
 
-void write_results(const std::string& dir, const sim::Scenario& sc, const sim::Result& r,
-                   const std::string& controller) {
+ResultsWriter::ResultsWriter(const std::string& dir, const sim::Scenario& sc) : dir_(dir) {
   namespace fs = std::filesystem;
   check_scenario_name(sc.name);  // it goes into summary.json: refused before any file is written
   check_results_folder(dir);
-  const std::string summary = summary_json(sc, r, controller);
   std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw Error(dir + ": cannot create the output folder: " + ec.message());
-  const fs::path hist = fs::path(dir) / "history.csv";
-  const fs::path summ = fs::path(dir) / "summary.json";
-  const fs::path hist_tmp = fs::path(dir) / ".history.csv.tmp";
-  const fs::path summ_tmp = fs::path(dir) / ".summary.json.tmp";
-  // a failure on the way removes the temporary files: nothing half-written stays behind
-  const auto fail = [&](const std::string& what) {
-    fs::remove(hist_tmp, ec);
-    fs::remove(summ_tmp, ec);
-    throw Error(what);
-  };
-  {
-    std::ofstream f(hist_tmp);
-    if (!f) fail(hist_tmp.string() + ": cannot write");
-    write_history_csv(f, r);
-    f.close();
-    if (!f) fail(hist_tmp.string() + ": write failed");
+  // the folders this writer creates, deepest first: an unfinished run removes them again
+  for (fs::path p = fs::absolute(fs::path(dir), ec).lexically_normal(); !p.empty() && !fs::exists(p, ec);
+       p = p.parent_path()) {
+    created_.push_back(p.string());
+    if (p == p.parent_path()) break;
   }
+  fs::create_directories(dir, ec);
+  if (ec) {
+    remove_created();
+    throw Error(dir + ": cannot create the output folder: " + ec.message());
+  }
+  partial_ = (fs::path(dir) / "history.csv.partial").string();
+  fd_ = ::open(partial_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) {
+    const std::string why = std::strerror(errno);
+    remove_created();
+    throw Error(partial_ + ": cannot write: " + why);
+  }
+  buf_ = history_csv_header();
+  buf_.reserve(2 * kBlockBytes);
+  last_write_ = std::chrono::steady_clock::now();
+  write_block();
+}
+
+ResultsWriter::~ResultsWriter() {
+  if (fd_ >= 0) ::close(fd_);
+  if (!finished_) {  // a run that did not finish leaves nothing behind
+    ::unlink(partial_.c_str());
+    remove_created();
+  }
+}
+
+void ResultsWriter::remove_created() noexcept {
+  std::error_code ec;
+  for (const std::string& d : created_) std::filesystem::remove(d, ec);  // only if empty
+}
+
+void ResultsWriter::add(const sim::Sample& s) {
+  append_history_row(buf_, s);
+  ++rows_;
+  // whole rows, in blocks of 64 KiB and at least once a second: a run killed on the way leaves
+  // the rows written so far, each complete, in history.csv.partial
+  if (buf_.size() >= kBlockBytes || std::chrono::steady_clock::now() - last_write_ > std::chrono::seconds(1))
+    write_block();
+}
+
+void ResultsWriter::write_block() {
+  const char* p = buf_.data();
+  std::size_t n = buf_.size();
+  while (n > 0) {
+    const ssize_t w = ::write(fd_, p, n);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) throw Error(partial_ + ": write failed: " + std::strerror(errno));
+    p += w;
+    n -= static_cast<std::size_t>(w);
+  }
+  buf_.clear();
+  last_write_ = std::chrono::steady_clock::now();
+}
+
+void ResultsWriter::finish(const sim::Scenario& sc, const sim::Result& r, const std::string& controller) {
+  namespace fs = std::filesystem;
+  if (finished_ || fd_ < 0) throw Error(dir_ + ": results already finished");
+  const std::string summary = summary_json(sc, r, controller);
+  write_block();
+  const int fd = fd_;
+  fd_ = -1;
+  if (::close(fd) != 0) throw Error(partial_ + ": write failed: " + std::strerror(errno));
+  const fs::path summ = fs::path(dir_) / "summary.json";
+  const fs::path summ_tmp = fs::path(dir_) / ".summary.json.tmp";
+  std::error_code ec;
   {
     std::ofstream f(summ_tmp);
-    if (!f) fail(summ_tmp.string() + ": cannot write");
-    f << summary << "\n";
+    if (f) f << summary << "\n";
     f.close();
-    if (!f) fail(summ_tmp.string() + ": write failed");
+    if (!f) {
+      fs::remove(summ_tmp, ec);
+      throw Error(summ_tmp.string() + ": cannot write");
+    }
   }
-  fs::rename(hist_tmp, hist, ec);
+  fs::rename(partial_, fs::path(dir_) / "history.csv", ec);
   if (!ec) fs::rename(summ_tmp, summ, ec);
-  if (ec) fail(dir + ": cannot move results into place: " + ec.message());
+  if (ec) {
+    fs::remove(summ_tmp, ec);
+    throw Error(dir_ + ": cannot move results into place: " + ec.message());
+  }
+  finished_ = true;
+}
+
+void write_results(const std::string& dir, const sim::Scenario& sc, const sim::Result& r,
+                   const std::string& controller) {
+  ResultsWriter w(dir, sc);
+  for (const sim::Sample& s : r.history) w.add(s);
+  w.finish(sc, r, controller);
 }
 
 }  // namespace magadcs::io

@@ -168,16 +168,16 @@ const Scenario& with_tle_state(const Scenario& sc, std::optional<Scenario>& copy
   copy->orbit0 = parts::TleOrbit(*sc.tle, sc.epoch, sc.mu, sc.tle_node_step_s).exact(0.0);
   return *copy;
 }
-Result run(const Scenario& sc, const control::Controller& controller);
+Result run(const Scenario& sc, const control::Controller& controller, SampleSink* sink);
 }  // namespace
 
-Result simulate(const Scenario& scenario, const control::Controller& controller) {
+Result simulate(const Scenario& scenario, const control::Controller& controller, SampleSink* sink) {
   std::optional<Scenario> copy;
-  return run(with_tle_state(scenario, copy), controller);
+  return run(with_tle_state(scenario, copy), controller, sink);
 }
 
 namespace {
-Result run(const Scenario& sc, const control::Controller& controller) {
+Result run(const Scenario& sc, const control::Controller& controller, SampleSink* sink) {
   validate(sc);
   const Equilibrium eq = equilibrium(sc);
   const auto wall0 = std::chrono::steady_clock::now();
@@ -227,12 +227,17 @@ Result run(const Scenario& sc, const control::Controller& controller) {
   double t = 0.0;
   if (!plant.continuous()) plant.sample(0.0, x);
   std::optional<double> settle_start;
+  HistoryStatistics stats;
   auto record = [&](double tt) {
     StageRecord rec;
     plant.record(tt, x, rec);
     set_pointing_errors(rec.sample, eq);
-    res.history.push_back(rec.sample);
-    const Sample& s = res.history.back();
+    const Sample& s = rec.sample;
+    stats.add(s);
+    if (sink != nullptr)
+      sink->add(s);
+    else
+      res.history.push_back(s);
     const double ok_angle = sc.settling.angle_rad;
     if (ok_angle > 0.0) {
       if (s.pointing_error_rad < ok_angle && s.w_bo_radps.norm() < sc.settling.rate_radps) {
@@ -245,7 +250,8 @@ Result run(const Scenario& sc, const control::Controller& controller) {
       }
     }
   };
-  res.history.reserve(static_cast<std::size_t>(std::min(sc.duration_s / sc.output_step_s, 1e6)) + 2);
+  if (sink == nullptr)
+    res.history.reserve(static_cast<std::size_t>(std::min(sc.duration_s / sc.output_step_s, 1e6)) + 2);
   record(0.0);
 
   auto dopri = ode::make_controlled<ode::runge_kutta_dopri5<X>>(sc.integrator.atol, sc.integrator.rtol);
@@ -308,7 +314,7 @@ Result run(const Scenario& sc, const control::Controller& controller) {
     }
   }
 
-  summarise_history(res);
+  stats.finish(sum);
   sum.final_kinetic_energy_J = kinetic(x);
   sum.rhs_evaluations = plant.rhs_evaluations();
   sum.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
@@ -331,27 +337,37 @@ StateVector state_derivative(const Scenario& scenario, const control::Controller
   return dx;
 }
 
+void HistoryStatistics::add(const Sample& s) {
+  const Eigen::Vector3d& m = s.M_applied_Am2;
+  const double m2 = m.squaredNorm();
+  s_.peak_moment_Am2 = s_.peak_moment_Am2.cwiseMax(m.cwiseAbs());
+  s_.peak_moment_norm_Am2 = std::max(s_.peak_moment_norm_Am2, std::sqrt(m2));
+  sq_ += m2;
+  if (n_ > 0) s_.moment_squared_integral += 0.5 * (s.t_s - t_prev_) * (m2 + m2_prev_);  // trapezoids
+  t_prev_ = s.t_s, m2_prev_ = m2;
+  s_.final_time_s = s.t_s;
+  s_.final_error_rad = s.pointing_error_rad;
+  s_.final_body_error_rad = s.body_error_rad;
+  s_.final_rate_radps = s.w_bo_radps.norm();
+  ++n_;
+}
+
+void HistoryStatistics::finish(Summary& sum) const {
+  if (n_ == 0) throw Error("simulation summary: the run recorded no samples");
+  sum.final_time_s = s_.final_time_s;
+  sum.final_error_rad = s_.final_error_rad;
+  sum.final_body_error_rad = s_.final_body_error_rad;
+  sum.final_rate_radps = s_.final_rate_radps;
+  sum.peak_moment_Am2 = s_.peak_moment_Am2;
+  sum.peak_moment_norm_Am2 = s_.peak_moment_norm_Am2;
+  sum.moment_squared_integral = s_.moment_squared_integral;
+  sum.rms_moment_norm_Am2 = std::sqrt(sq_ / static_cast<double>(n_));
+}
+
 void summarise_history(Result& res) {
-  if (res.history.empty()) throw Error("simulation summary: the run recorded no samples");
-  Summary& sum = res.summary;
-  const Sample& last = res.history.back();
-  sum.final_time_s = last.t_s;
-  sum.final_error_rad = last.pointing_error_rad;
-  sum.final_body_error_rad = last.body_error_rad;
-  sum.final_rate_radps = last.w_bo_radps.norm();
-  double sq = 0.0;
-  for (std::size_t i = 0; i < res.history.size(); ++i) {
-    const Eigen::Vector3d m = res.history[i].M_applied_Am2;
-    sum.peak_moment_Am2 = sum.peak_moment_Am2.cwiseMax(m.cwiseAbs());
-    sum.peak_moment_norm_Am2 = std::max(sum.peak_moment_norm_Am2, m.norm());
-    sq += m.squaredNorm();
-    if (i > 0) {  // trapezoids over the output samples
-      const double dt = res.history[i].t_s - res.history[i - 1].t_s;
-      sum.moment_squared_integral +=
-          0.5 * dt * (m.squaredNorm() + res.history[i - 1].M_applied_Am2.squaredNorm());
-    }
-  }
-  sum.rms_moment_norm_Am2 = std::sqrt(sq / static_cast<double>(res.history.size()));
+  HistoryStatistics stats;
+  for (const Sample& s : res.history) stats.add(s);
+  stats.finish(res.summary);
 }
 
 }  // namespace magadcs::sim

@@ -168,8 +168,31 @@ struct Summary {
 };
 
 struct Result {
-  std::vector<Sample> history;
+  std::vector<Sample> history;  // empty where the samples went to a SampleSink
   Summary summary;
+};
+
+// Where a run's samples go as they are recorded, for a run too long to hold its history in
+// memory (io::ResultsWriter streams them to history.csv). add() may throw; the run stops then.
+class SampleSink {
+ public:
+  virtual ~SampleSink() = default;
+  virtual void add(const Sample& s) = 0;
+};
+
+// The summary's figures that follow from the history alone (final time, error and rate; peak,
+// RMS and integrated square of the applied moment), gathered one sample at a time.
+class HistoryStatistics {
+ public:
+  void add(const Sample& s);
+  [[nodiscard]] long samples() const { return n_; }
+  // Sets those figures of sum. Error when no sample was added.
+  void finish(Summary& sum) const;
+
+ private:
+  long n_ = 0;
+  double t_prev_ = 0.0, m2_prev_ = 0.0, sq_ = 0.0;
+  Summary s_;
 };
 
 // The equilibrium the scenario's controller holds and its runs are judged against: the
@@ -198,8 +221,9 @@ inline constexpr double kMaxHistorySamples = 1e7;
 inline constexpr double kMinRk4StepsPerOrbit = 50.0;
 
 // Validates the scenario (throws Error naming the field) and runs it with the controller
-// (cloned, so the caller's stays untouched).
-Result simulate(const Scenario& sc, const control::Controller& controller);
+// (cloned, so the caller's stays untouched). With a sink, each sample goes to it as it is
+// recorded and Result::history stays empty: the run's memory does not grow with its length.
+Result simulate(const Scenario& sc, const control::Controller& controller, SampleSink* sink = nullptr);
 
 // The state the integrators advance: q_bi (4), w_bi (3, rad/s, body axes), r (3, m, ECI),
 // v (3, m/s, ECI).
@@ -212,8 +236,7 @@ using StateVector = std::array<double, 13>;
 StateVector state_derivative(const Scenario& sc, const control::Controller& controller, double t_s,
                              const StateVector& x);
 
-// The summary's figures that follow from the history alone (final time, error and rate; peak,
-// RMS and integrated square of the applied moment), for any run that records Samples (the
+// HistoryStatistics over r.history into r.summary, for any run that records Samples (the
 // nonlinear simulator, the linear simulations of control/design.hpp). Needs a non-empty history.
 void summarise_history(Result& r);
 
