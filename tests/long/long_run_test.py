@@ -115,15 +115,14 @@ def main():
     print("30 days: %d rows, |q_bo| = 1 to 1e-12 in each, summary duration %r s"
           % (len(rows), summary["duration_s"]))
 
-    # killed halfway: about half the 30-day run's time, and at least 1 MiB of rows written
+    # killed halfway: once the partial file holds half of the finished history's bytes
+    half = os.path.getsize(os.path.join(out, "history.csv")) // 2
     killed = os.path.join(work, "out_killed")
     partial = os.path.join(killed, "history.csv.partial")
     p = subprocess.Popen([magadcs, "simulate", thirty, "-o", killed], stdout=subprocess.DEVNULL,
                          stderr=subprocess.DEVNULL)
-    deadline = time.time() + 0.5 * (t30 - t1)
-    while p.poll() is None and (time.time() < deadline or not os.path.exists(partial)
-                                or os.path.getsize(partial) < 1 << 20):
-        time.sleep(0.01)
+    while p.poll() is None and (not os.path.exists(partial) or os.path.getsize(partial) < half):
+        time.sleep(0.005)
     if p.poll() is not None:
         fail("the run ended before it could be killed")
     p.send_signal(signal.SIGKILL)
