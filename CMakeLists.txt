@@ -15,6 +15,7 @@ option(MAGADCS_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(MAGADCS_NATIVE "Compile for this machine's instruction set (-march=native)" ON)
 option(MAGADCS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MAGADCS_LTO "Link-time optimisation in Release builds (lets the simulator inline across layers)" ON)
+option(MAGADCS_FUZZ "Build the libFuzzer harnesses of fuzz/ (clang only; everything under ASan+UBSan)" OFF)
 set(MAGADCS_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
     "The shared/ folder with reference data for tests (tests skip where it is absent)")
 set(MAGADCS_GEOMAGNETISM_DIR "${CMAKE_SOURCE_DIR}/.deps/npm/node_modules/geomagnetism" CACHE PATH
@@ -34,8 +35,19 @@ if(MAGADCS_SANITIZE)
   target_link_options(magadcs_options INTERFACE -fsanitize=address,undefined)
 endif()
 
+# The libFuzzer build (docs/robustness.md): every target instrumented for coverage and the two
+# sanitizers; the harnesses link libFuzzer's main (fuzz/CMakeLists.txt).
+if(MAGADCS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "MAGADCS_FUZZ needs clang (e.g. -DCMAKE_CXX_COMPILER=clang++-14), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  target_compile_options(magadcs_options INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                         -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(magadcs_options INTERFACE -fsanitize=address,undefined)
+endif()
+
 # Measured: 13 % off the simulator's right-hand side (docs/PERFORMANCE.md).
-if(MAGADCS_LTO AND NOT MAGADCS_SANITIZE AND CMAKE_BUILD_TYPE STREQUAL "Release")
+if(MAGADCS_LTO AND NOT MAGADCS_SANITIZE AND NOT MAGADCS_FUZZ AND CMAKE_BUILD_TYPE STREQUAL "Release")
   include(CheckIPOSupported)
   check_ipo_supported(RESULT magadcs_ipo OUTPUT magadcs_ipo_msg LANGUAGES CXX)
   if(magadcs_ipo)
@@ -56,6 +68,7 @@ find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Odeint
 add_subdirectory(src)
 add_subdirectory(apps/magadcs)
 add_subdirectory(examples)
+add_subdirectory(fuzz)
 if(MAGADCS_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
