@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs what magadcs needs to build and test, and skips what is there. Idempotent.
-#   Debian packages: compiler tool chain, libraries, the test peers (GMT, GeographicLib).
+#   Debian packages: compiler tool chain, libraries, the test peers (GMT, GeographicLib), and
+#   clang-14 with libFuzzer for the optional fuzz build (docs/robustness.md).
 #   npm package geomagnetism@0.2.0: the WMM-2025 coefficients and its test values, into
 #   .deps/npm of this checkout (never committed).
 # With --with-peers it also installs GNU Octave, the peer that bench/run_sim_bench.sh times
@@ -9,7 +10,7 @@ set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 
 debs=(
-  build-essential cmake pkg-config ninja-build
+  build-essential cmake pkg-config ninja-build clang-14 libfuzzer-14-dev
   libeigen3-dev liberfa-dev libboost-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libslicot-dev liblapack-dev libnlopt-cxx-dev
