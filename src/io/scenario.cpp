@@ -689,11 +689,14 @@ LoadedScenario parse_scenario(const std::string& text, const std::string& source
   // field
   {
     const YAML::Node f = root["field"];
-    std::string model = field::default_model_name(sc.epoch.decimal_year());
+    std::string model;  // the built-in default only where none is named (it may not exist)
     std::string kind = "spherical_harmonic";
     if (f.IsDefined()) {
       rd.keys(f, "field", {"model", "degree", "kind", "extrapolate", "earth_rotation"});
-      if (f["model"].IsDefined()) model = rd.text(f["model"], "field.model");
+      if (f["model"].IsDefined()) {
+        model = rd.text(f["model"], "field.model");
+        if (model.empty()) rd.fail(f["model"], "field.model", "is empty (a built-in name or a file)");
+      }
       if (f["kind"].IsDefined()) {
         kind = rd.choice(f["kind"], "field.kind", {"spherical_harmonic", "tilted_dipole", "axial_dipole"});
       }
@@ -713,6 +716,13 @@ LoadedScenario parse_scenario(const std::string& text, const std::string& source
         }
         sc.field.earth_rate_radps =
             rd.number_or(er, "field.earth_rotation", "rate_radps", sc.field.earth_rate_radps);
+      }
+    }
+    if (model.empty()) {
+      try {
+        model = field::default_model_name(sc.epoch.decimal_year());
+      } catch (const Error& err) {
+        rd.fail(root["epoch"], "field.model", std::string("not given, and ") + err.what());
       }
     }
     std::string path = model;

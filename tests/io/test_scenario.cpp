@@ -364,5 +364,22 @@ TEST(Scenario, NumberForms) {
   expect_scenario_error(edit("duration_s: 100", "duration_s: 0x10"), 16, "duration_s", "'0x10' is not a number");
 }
 
+// Found by fuzzing (docs/robustness.md, fuzz/regressions/scenario/): the built-in default model
+// was looked up for the epoch even where field.model names one, so an epoch no built-in covers
+// was refused, with a message that named neither the file nor the key, and told the user to
+// name a coefficient file when one was named.
+TEST(Scenario, DefaultModelOnlyWhereNoneIsNamed) {
+  const auto in_2015 = [](const std::string& from, const std::string& to) {
+    std::string t = edit("epoch: 1999-07-27T02:51:34.6", "epoch: 2015-03-01T00:00:00");
+    return t.replace(t.find(from), from.size(), to);
+  };
+  const LoadedScenario ls =
+      parse_scenario(in_2015("  model: thesis-b1", "  model: thesis-b1\n  extrapolate: true"), "s.yaml");
+  EXPECT_EQ(ls.scenario.field.model->name(), "thesis-b1");
+  expect_scenario_error(in_2015("field:\n  model: thesis-b1\n", ""), 2, "field.model",
+                        "not given, and no built-in field model covers 2015.16");
+  expect_scenario_error(edit("  model: thesis-b1", "  model: ''"), 8, "field.model", "is empty");
+}
+
 }  // namespace
 }  // namespace magadcs::io
