@@ -68,11 +68,12 @@ find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Odeint
 add_subdirectory(src)
 add_subdirectory(apps/magadcs)
 add_subdirectory(examples)
-add_subdirectory(fuzz)
 if(MAGADCS_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+# after enable_testing(): the replay of the fuzz corpora is a ctest test
+add_subdirectory(fuzz)
 if(MAGADCS_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
