@@ -1,15 +1,20 @@
 #!/bin/sh
 # Command-line tests of `magadcs` (field, simulate, coil, analyze, robustness, design, optimize):
-#   cli_test.sh MAGADCS CASE [SHARED_DIR]
+#   cli_test.sh MAGADCS CASE [SHARED_DIR [GEOMAGNETISM_DIR]]
 # Each case checks output, standard error and exit status; it prints what failed and exits 1.
+# A case whose reference file is absent prints what is missing and exits 77 (ctest's
+# SKIP_RETURN_CODE, tests/cli/CMakeLists.txt): a skip, never a pass.
 set -u
-bin=$1; case_name=$2; shared=${3:-}
+bin=$1; case_name=$2; shared=${3:-}; geomagnetism=${4:-}
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 fail() { echo "FAIL [$case_name]: $*"; echo "--- stdout"; cat "$tmp/out"; echo "--- stderr"; cat "$tmp/err"; exit 1; }
 run() { "$bin" "$@" >"$tmp/out" 2>"$tmp/err"; echo $? >"$tmp/rc"; }
 run_in() { input=$1; shift; printf "$input" | "$bin" "$@" >"$tmp/out" 2>"$tmp/err"; echo $? >"$tmp/rc"; }
 rc() { cat "$tmp/rc"; }
 has() { grep -q -- "$2" "$tmp/$1" || fail "$1 lacks '$2'"; }
+# Debian's python3, with python3-numpy and python3-scipy (tools/bootstrap.sh), whatever else is first on PATH
+if [ -x /usr/bin/python3 ]; then python3() { /usr/bin/python3 "$@"; }; fi
+require_file() { [ -f "$1" ] || { echo "SKIP [$case_name]: reference file absent: $1"; exit 77; }; }
 
 case $case_name in
 version)
@@ -18,16 +23,61 @@ help)
   run --help; [ "$(rc)" = 0 ] || fail "exit $(rc)"; has out 'field'
   run field --help; [ "$(rc)" = 0 ] || fail "exit $(rc)"; has out '--model'; has out '--degree'; has out 'lat_deg' ;;
 single_point)
-  # IAGA test value (IGRF-14, 1900, colat 175, lon -150, r 6300 km): X -5072.93 Y 10620.34 Z -67233.55
-  [ -f "$shared/data/igrf/igrf14coeffs.txt" ] || { echo "skipped: shared data absent"; exit 0; }
+  # the IAGA test values of IGRF-14 (../shared, from pyIGRF's tests, checked there against the
+  # official igrf.f; geocentric input, X Y Z printed to 0.01 nT), each as a single point: to
+  # 0.01 nT, the bound tests/field/test_reference_values.cpp (Igrf14IagaTestValues) states why
+  require_file "$shared/data/igrf/igrf14coeffs.txt"; require_file "$shared/data/igrf/igrf14_pyIGRF_testvalues.txt"
   run field --model "$shared/data/igrf/igrf14coeffs.txt" --r-km 6300 --colat 175 --lon -150 --year 1900
   [ "$(rc)" = 0 ] || fail "exit $(rc)"
   has out '^year,X_nT,Y_nT,Z_nT,H_nT,F_nT,I_deg,D_deg$'
-  has out '^1900.000000,-5072.92[0-9]*,10620.33[0-9]*,-67233.55[0-9]*,' ;;
+  python3 - "$bin" "$shared/data/igrf/igrf14coeffs.txt" "$shared/data/igrf/igrf14_pyIGRF_testvalues.txt" <<'PY' >"$tmp/out" 2>"$tmp/err" || fail "IAGA test values"
+import subprocess, sys
+binary, model, values = sys.argv[1:4]
+n = 0
+for line in open(values):
+    if not line.strip() or line.startswith("#"):
+        continue
+    year, colat, lon, r_km, X, Y, Z = (float(v) for v in line.split())
+    out = subprocess.run([binary, "field", "--model", model, "--r-km", repr(r_km), "--colat", repr(colat),
+                          "--lon", repr(lon), "--year", repr(year)], capture_output=True, text=True, check=True).stdout
+    head, row = out.splitlines()
+    got = dict(zip(head.split(","), (float(v) for v in row.split(","))))
+    for key, want in (("X_nT", X), ("Y_nT", Y), ("Z_nT", Z)):
+        assert abs(got[key] - want) <= 0.01, (year, key, got[key], want)
+    n += 1
+assert n == 12, n
+print(n, "rows agree")
+PY
+  ;;
 json)
+  # NOAA's WMM-2025 test values (npm geomagnetism@0.2.0, test/values.csv, the 100 rows of
+  # 2025.0-2029.5; the reference of tests/field/test_reference_values.cpp, Wmm2025TestValues),
+  # each asked for as a single point in JSON. Tolerances as there, for the reasons given there:
+  # X, H, F 1e-3 nT (NOAA's B_theta carries up to 7.2e-4 nT of error), Y 1e-6, Z 3e-6 nT, I and D
+  # half their printed 0.01 deg.
+  require_file "$geomagnetism/test/values.csv"
   run field --model wmm-2025 --lat 45 --lon 10 --alt-km 400 --date 2026-01-01 --format json
   [ "$(rc)" = 0 ] || fail "exit $(rc)"
-  python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert 20000 < d["F_nT"] < 60000, d' "$tmp/out" || fail "bad JSON" ;;
+  python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert list(d) == ["year", "X_nT", "Y_nT", "Z_nT", "H_nT", "F_nT", "I_deg", "D_deg"] and d["year"] == 2026.0, d' "$tmp/out" || fail "JSON keys"
+  python3 - "$bin" "$geomagnetism/test/values.csv" <<'PY' >"$tmp/out" 2>"$tmp/err" || fail "WMM-2025 test values"
+import csv, json, subprocess, sys
+binary, values = sys.argv[1:3]
+tol = {"X_nT": 1e-3, "Y_nT": 1e-6, "Z_nT": 3e-6, "H_nT": 1e-3, "F_nT": 1e-3, "I_deg": 0.005 + 1e-9, "D_deg": 0.005 + 1e-9}
+col = {"X_nT": "x", "Y_nT": "y", "Z_nT": "z", "H_nT": "h", "F_nT": "f", "I_deg": "incl", "D_deg": "decl"}
+n = 0
+for r in csv.DictReader(open(values)):
+    if float(r["date"]) < 2025.0:
+        continue  # the rows of WMM-2015 and WMM-2020
+    out = subprocess.run([binary, "field", "--model", "wmm-2025", "--lat", r["lat"], "--lon", r["lon"], "--alt-km",
+                          r["alt"], "--year", r["date"], "--format", "json"], capture_output=True, text=True, check=True)
+    d = json.loads(out.stdout)
+    for key, t in tol.items():
+        assert abs(d[key] - float(r[col[key]])) <= t, (r, key, d[key])
+    n += 1
+assert n == 100, n
+print(n, "rows agree")
+PY
+  ;;
 bad_line)
   # line 3 is malformed, line 4 is outside the model's span: both reported, the others printed
   run_in 'lat_deg,lon_deg,alt_km,year\n10,20,400,2026.5\n10,x,400,2026.5\n10,20,400,2031.0\n-30,100,500,2027\n' field --model wmm-2025
@@ -55,11 +105,58 @@ bad_point)
   run field --lat 10 --lon 0 --alt-km 0 --year 2015
   [ "$(rc)" = 2 ] || fail "exit $(rc)"; has err 'no built-in field model covers 2015' ;;
 frames)
-  # ECEF and ECI have the same magnitude as F; ECI rotates by GMST
+  # ECEF: NOAA's WMM-2025 test values (north, east, down on the WGS84 ellipsoid at geodetic
+  # latitude and longitude) turned into Earth-fixed axes here with the textbook rotation; ECI:
+  # those rotated about z by Greenwich mean sidereal time, computed here from IERS Conventions
+  # 2010 eq. 5.14-5.15 (ERA) and 5.32 (GMST, IAU 2006), UT1 = UTC as the command takes it and
+  # TT = UTC + 69.184 s (37 leap seconds, in force since 2017). The rotations are exact to
+  # rounding, so the tolerance is that of the test values' X: 1e-3 nT (json case above).
+  require_file "$geomagnetism/test/values.csv"
   run field --model wmm-2025 --lat 0 --lon 0 --alt-km 500 --date 2026-03-20T00:00:00 --frame ecef
   [ "$(rc)" = 0 ] || fail "exit $(rc)"; has out '^year,Bx_ecef_nT,By_ecef_nT,Bz_ecef_nT$'
   run field --model wmm-2025 --lat 0 --lon 0 --alt-km 500 --date 2026-03-20T00:00:00 --frame eci
-  [ "$(rc)" = 0 ] || fail "exit $(rc)"; has out '^year,Bx_eci_nT,By_eci_nT,Bz_eci_nT$' ;;
+  [ "$(rc)" = 0 ] || fail "exit $(rc)"; has out '^year,Bx_eci_nT,By_eci_nT,Bz_eci_nT$'
+  python3 - "$bin" "$geomagnetism/test/values.csv" <<'PY' >"$tmp/out" 2>"$tmp/err" || fail "ECEF/ECI against the test values"
+import csv, datetime, math, subprocess, sys
+binary, values = sys.argv[1:3]
+def gmst_rad(utc):
+    j2000 = datetime.datetime(2000, 1, 1, 12)
+    du = (utc - j2000).total_seconds() / 86400.0  # UT1 - J2000 [days], UT1 = UTC
+    era = 2 * math.pi * ((0.7790572732640 + 0.00273781191135448 * du + du) % 1.0)
+    t = (du + 69.184 / 86400.0) / 36525.0  # TT, Julian centuries
+    arcsec = 0.014506 + t * (4612.156534 + t * (1.3915817 + t * (-0.00000044 + t * (-0.000029956 + t * -0.0000000368))))
+    return era + arcsec * math.pi / (180 * 3600)
+def query(frame, r, when):
+    out = subprocess.run([binary, "field", "--model", "wmm-2025", "--lat", r["lat"], "--lon", r["lon"], "--alt-km",
+                          r["alt"], when[0], when[1], "--frame", frame], capture_output=True, text=True, check=True).stdout
+    head, row = out.splitlines()
+    return [float(v) for v in row.split(",")[1:]]
+n = n_eci = 0
+for r in csv.DictReader(open(values)):
+    year = float(r["date"])
+    if year < 2025.0:
+        continue
+    la, lo = math.radians(float(r["lat"])), math.radians(float(r["lon"]))
+    X, Y, Z, F = (float(r[k]) for k in ("x", "y", "z", "f"))
+    north = (-math.sin(la) * math.cos(lo), -math.sin(la) * math.sin(lo), math.cos(la))
+    east = (-math.sin(lo), math.cos(lo), 0.0)
+    down = (-math.cos(la) * math.cos(lo), -math.cos(la) * math.sin(lo), -math.sin(la))
+    ecef = [X * north[i] + Y * east[i] + Z * down[i] for i in range(3)]
+    got = query("ecef", r, ("--year", r["date"]))
+    assert all(abs(got[i] - ecef[i]) <= 1e-3 for i in range(3)), ("ecef", r, got, ecef)
+    assert abs(math.sqrt(sum(g * g for g in got)) - F) <= 1e-3, ("|B| != F", r, got)
+    n += 1
+    if year == int(year):  # a whole year is 1 January 00:00 UTC: a date the command can be given
+        when = datetime.datetime(int(year), 1, 1)
+        th = gmst_rad(when)
+        eci = [math.cos(th) * ecef[0] - math.sin(th) * ecef[1], math.sin(th) * ecef[0] + math.cos(th) * ecef[1], ecef[2]]
+        got = query("eci", r, ("--date", when.strftime("%Y-%m-%dT%H:%M:%S")))
+        assert all(abs(got[i] - eci[i]) <= 1e-3 for i in range(3)), ("eci", r, got, eci)
+        n_eci += 1
+assert n == 100 and n_eci == 50, (n, n_eci)
+print(n, "ECEF rows and", n_eci, "ECI rows agree")
+PY
+  ;;
 simulate)
   src=$(cd "$(dirname "$0")/../.." && pwd)
   run simulate "$src/examples/thesis/6_2_no_control_6deg.yaml" -o "$tmp/run"
