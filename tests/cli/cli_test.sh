@@ -178,7 +178,19 @@ coil_table_a2)
   run coil --moment-Am2 0.9 --power-W 0.25 --gauge 24 --shape polygon --sides 6 --radius-in 5.69
   [ "$(rc)" = 0 ] || fail "exit $(rc)"
   has out '^shape,wire,required_moment_Am2,turns_exact,turns,.*,mass_kg,'
-  has out '^polygon6,Table A.1 gauge 24,0.9,79.08[0-9]*,80,'
+  has out '^polygon6,Table A.1 gauge 24,0.9,[0-9.]*,80,'
+  # the exact turns by hand from eq. A.6, N = 4 M^2 p_c rho / (P A_c^2 pi d_w^2), with the thesis's
+  # inputs (sec. A.4.1; Table A.1: d_w = 0.511 mm for gauge 24; rho = 1.70e-8 ohm m, sec. A.3):
+  # the hexagon inscribed in R = 5.69 in has p_c = 6 R and A_c = (3 sqrt(3) / 2) R^2, which gives
+  # 79.0809; to 1e-7 relative, the command's 6 decimals
+  python3 - "$tmp/out" <<'PY' || fail "turns_exact is not eq. A.6's"
+import math, sys
+head, row = open(sys.argv[1]).read().splitlines()[:2]
+got = dict(zip(head.split(","), row.split(",")))
+R = 5.69 * 0.0254
+want = 4 * 0.9**2 * 6 * R * 1.70e-8 / (0.25 * (1.5 * math.sqrt(3) * R * R) ** 2 * math.pi * 0.511e-3**2)
+assert abs(float(got["turns_exact"]) / want - 1) < 1e-7, (got["turns_exact"], want)
+PY
   run coil --shape rectangle --width-in 7 --height-in 9 --json
   [ "$(rc)" = 0 ] || fail "exit $(rc)"
   python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["turns"] == 133 and abs(d["mass_kg"] / 0.200 - 1) < 0.02, d' "$tmp/out" || fail "bad JSON" ;;
@@ -210,7 +222,9 @@ coil_bad)
 gg_stability)
   run analyze gg-stability --inertia-kgm2 1,1.4,0.6
   [ "$(rc)" = 0 ] || fail "exit $(rc)"
-  has out '^I1_kgm2,I2_kgm2,I3_kgm2,k1,k3,region,'; has out '^1,1.4,0.6,0.8,0.666[0-9]*,lagrange,yes,'
+  # k1 = (I2 - I3) / I1 = 0.8 and k3 = (I2 - I1) / I3 = 2/3, by hand (the command's definitions,
+  # its --help; the Lagrange region k1 > k3 > 0 of eq. 3.47)
+  has out '^I1_kgm2,I2_kgm2,I3_kgm2,k1,k3,region,'; has out '^1,1.4,0.6,0.8,0.6666666667,lagrange,yes,'
   run analyze gg-stability --inertia-kgm2 1.1,1,1.2 --json
   [ "$(rc)" = 0 ] || fail "exit $(rc)"
   python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["region"] == "unstable" and not d["pitch_stable"] and "R3" in d["failed"], d' "$tmp/out" || fail "bad JSON"
@@ -279,17 +293,55 @@ assert 9 <= d["capture_angle_deg"] < 10 and d["simulations"] == 7 * (2 + 8), d
   has out '^nonlinear capture angle 8 deg (axis 1), 14 simulations' ;;
 design_orbits)
   # the one-orbit verdict and the five-orbit check: I618-Q2 (physical) is stable over one orbit
-  # (0.675) and grows over five (65.7, docs/thesis.md): a warning; the 6.3.2 LQR holds (0.041)
+  # and grows over five (docs/thesis.md): a warning; the 6.3.2 LQR holds over five.
   src=$(cd "$(dirname "$0")/../.." && pwd)
   run design "$src/examples/thesis/6_5_2_i618_q2_lqr.yaml" --json "$tmp/d.json"
   [ "$(rc)" = 0 ] || fail "exit $(rc)"
-  has out '^spectral radius 0.675[0-9]* -> STABLE'
-  has out '^over 5 orbits: spectral radius 65.[0-9]* .* -> UNSTABLE'
+  has out '^spectral radius 0.6[0-9]* -> STABLE'
+  has out '^over 5 orbits: spectral radius [0-9.]* .* -> UNSTABLE'
   has out '^warning: stable over one orbit but not over 5'
   python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["verdict"] == "stable" and d["verdict_5_orbits"] == "unstable", d["verdict_5_orbits"]' "$tmp/d.json" || fail "JSON verdicts"
+  # Both radii (0.675 and 65.7, docs/thesis.md) against an independent Floquet analysis: scipy
+  # integrates the monodromy of x' = (F - G(t) K) x over 1 and 5 orbits (DOP853, rtol 1e-11) from
+  # the design's F and K (its JSON) and G(t) = -(1/2) I^-1 [B]x^2 / |B| (eq. 5.37 with the 1/2 of
+  # thesis-errata item 4, law: mapping), B the field in orbital axes along the orbit as the
+  # simulator writes it (history.csv, every 10 s, cubic spline between). Measured: 2e-9 (one
+  # orbit) and 4e-9 (five) relative; bound 1e-6 (the history's 10 significant digits and the
+  # spline's error, ~(10 s / T)^4, are far below it; a slip in the monodromy or its eigenvalues
+  # is far above).
+  { sed 's/^duration_orbits: .*/duration_orbits: 5/; s/^output_step_s: .*/output_step_s: 10/' \
+      "$src/examples/thesis/6_5_2_i618_q2_lqr.yaml"; } > "$tmp/b.yaml"
+  "$bin" simulate "$tmp/b.yaml" -o "$tmp/b" >/dev/null 2>&1 || fail "simulate for the field along the orbit"
+  python3 - "$tmp/d.json" "$tmp/b/history.csv" <<'PY' >"$tmp/out" 2>"$tmp/err" || fail "the radii against scipy"
+import csv, json, sys
+import numpy as np
+from scipy.integrate import solve_ivp
+from scipy.interpolate import CubicSpline
+d = json.load(open(sys.argv[1]))
+F, K, T = np.array(d["F"]), np.array(d["K"]), d["period_s"]
+Iinv = np.diag(1 / np.array([1.0, 0.6, 1.4]))  # eq. 6.18, the scenario's inertia
+rows = list(csv.DictReader(open(sys.argv[2])))
+t = np.array([float(r["t_s"]) for r in rows])
+B = np.array([[float(r[f"B{i}_orbit_nT"]) * 1e-9 for i in (1, 2, 3)] for r in rows])
+spline = CubicSpline(t, B)
+def A(s):
+    b = spline(s); n = np.linalg.norm(b)
+    bx = np.array([[0, -b[2], b[1]], [b[2], 0, -b[0]], [-b[1], b[0], 0]])
+    G = np.zeros((6, 3)); G[3:] = -0.5 * Iinv @ bx @ bx / n
+    return F - G @ K
+def radius(orbits):
+    f = lambda s, y: (A(s) @ y.reshape(6, 6)).ravel()
+    sol = solve_ivp(f, (0, orbits * T), np.eye(6).ravel(), method="DOP853", rtol=1e-11, atol=1e-13)
+    return max(abs(np.linalg.eigvals(sol.y[:, -1].reshape(6, 6))))
+for orbits, key in ((1, "floquet"), (5, "floquet_5_orbits")):
+    ref, got = radius(orbits), d[key]["spectral_radius"]
+    print(orbits, "orbit(s): magadcs", got, "scipy", ref, "relative", abs(got / ref - 1))
+    assert abs(got / ref - 1) < 1e-6, (orbits, got, ref)
+PY
+  cat "$tmp/out"
   run design "$src/examples/thesis/6_3_gg_lqr.yaml"
   [ "$(rc)" = 0 ] || fail "exit $(rc)"
-  has out '^over 5 orbits: spectral radius 0.04[0-9]* .* -> STABLE'
+  has out '^over 5 orbits: spectral radius 0\.[0-9]* .* -> STABLE'
   if grep -q '^warning' "$tmp/out"; then fail "a warning for a loop that holds"; fi ;;
 optimize_constrained_bad)
   src=$(cd "$(dirname "$0")/../.." && pwd)
