@@ -8,11 +8,15 @@
 #include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <regex>
+#include <sstream>
 
 #include "magadcs/design/design.hpp"
 #include "magadcs/field/loaders.hpp"
 #include "magadcs/orbit/elements.hpp"
 #include "magadcs/reproduce/thesis.hpp"
+#include "support.hpp"
 
 namespace magadcs::control {
 namespace {
@@ -30,7 +34,8 @@ sim::Scenario hokiesat(const Eigen::Vector3d& inertia) {
 }
 
 struct Case {
-  std::string eq;
+  std::string eq;      // the equation of the printed gain, "6.7"
+  std::string source;  // the design line of the data file: equations, section, pages
   Eigen::Vector3d inertia;
   Mat6 Q;
   Mat36 K_printed;
@@ -44,17 +49,86 @@ Design design_lqr(const sim::Scenario& sc, const Mat6& Q, Conventions conv) {
   return design(conv == Conventions::thesis ? apply_thesis_conventions(sc) : sc, spec);
 }
 
-// The printed gains the issue names (eq. 6.7, 6.9, 6.14, 6.17, 6.21), transcribed once in the
-// case list of src/reproduce/thesis.cpp.
+// The printed designs (eq. 6.7, 6.9, 6.14, 6.17, 6.21: gain, inertia and Q), transcribed once
+// from the thesis text in tests/control/thesis_printed_gains.txt (not from the library's case
+// list, src/reproduce/thesis.cpp, so that a slip there cannot move this reference with it).
+const std::string kGainsFile = test::source_path("tests/control/thesis_printed_gains.txt");
+
 const std::vector<Case>& cases() {
   static const std::vector<Case> c = [] {
     std::vector<Case> v;
-    for (const char* eq : {"6.7", "6.9", "6.14", "6.17", "6.21"})
-      for (const auto& t : reproduce::thesis_cases())
-        if (t.K_equation == eq && t.K_printed) v.push_back({eq, t.inertia_kgm2, t.Q, *t.K_printed});
+    std::ifstream f(kGainsFile);
+    std::string line;
+    int k_rows = 0;
+    auto numbers = [](std::istringstream& in, int n) {
+      std::vector<double> x(static_cast<std::size_t>(n));
+      for (double& d : x) in >> d;
+      if (!in || !(in >> std::ws).eof()) throw std::runtime_error("want " + std::to_string(n) + " numbers");
+      return x;
+    };
+    while (std::getline(f, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      std::istringstream in(line);
+      std::string key;
+      in >> key;
+      if (key == "design") {
+        const std::size_t at = line.find("K=eq.") + 5;
+        v.push_back({line.substr(at, line.find(' ', at) - at), line, {}, Mat6::Zero(), Mat36::Zero()});
+        k_rows = 0;
+      } else if (key == "inertia_kgm2") {
+        const auto x = numbers(in, 3);
+        v.back().inertia = Eigen::Vector3d(x[0], x[1], x[2]);
+      } else if (key == "Q_diag") {
+        const auto x = numbers(in, 6);
+        for (int i = 0; i < 6; ++i) v.back().Q(i, i) = x[static_cast<std::size_t>(i)];
+      } else if (key == "K") {
+        const auto x = numbers(in, 6);
+        for (int j = 0; j < 6; ++j) v.back().K_printed(k_rows, j) = x[static_cast<std::size_t>(j)];
+        ++k_rows;
+      } else {
+        throw std::runtime_error(kGainsFile + ": unknown line: " + line);
+      }
+    }
     return v;
   }();
   return c;
+}
+
+// The transcription itself, checked against the thesis text where ../shared is present: every
+// number of the data file is the number printed in the equation its design line names.
+TEST(ThesisCases, PrintedGainsFileMatchesThesisText) {
+  const std::string path = test::shared_path("seed/000_7b322ef49d7db6b5.txt");
+  MAGADCS_REQUIRE_FILE(path);
+  const std::string text = test::read_text(path);
+  // the entries of the matrix printed as "\begin{bmatrix} ... \end{bmatrix} \quad (EQ)$$"
+  auto printed = [&](const std::string& eq) {
+    const std::string tail = "\\end{bmatrix} \\quad (" + eq + ")$$";
+    const std::size_t end = text.find(tail);
+    std::vector<double> x;
+    if (end == std::string::npos) return x;
+    const std::size_t begin = text.rfind("\\begin{bmatrix}", end);
+    std::string body = text.substr(begin + 15, end - begin - 15);
+    for (char& ch : body)
+      if (ch == '&' || ch == '\\') ch = ' ';
+    std::istringstream in(body);
+    for (double d; in >> d;) x.push_back(d);
+    return x;
+  };
+  ASSERT_EQ(cases().size(), 5u);
+  for (const Case& c : cases()) {
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(c.source, m, std::regex("K=eq\\.(\\S+) I=eq\\.(\\S+) Q=eq\\.(\\S+)")))
+        << c.source;
+    const auto K = printed(m[1]), I = printed(m[2]), Q = printed(m[3]);
+    ASSERT_EQ(K.size(), 18u) << c.source;
+    ASSERT_EQ(I.size(), 9u) << c.source;
+    ASSERT_EQ(Q.size(), 36u) << c.source;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 6; ++j)
+        EXPECT_EQ(c.K_printed(i, j), K[static_cast<std::size_t>(6 * i + j)]) << c.source;
+    for (int i = 0; i < 3; ++i) EXPECT_EQ(c.inertia[i], I[static_cast<std::size_t>(4 * i)]) << c.source;
+    for (int i = 0; i < 6; ++i) EXPECT_EQ(c.Q(i, i), Q[static_cast<std::size_t>(7 * i)]) << c.source;
+  }
 }
 
 TEST(ThesisCases, CompatibilityGainsMatchPrinted) {
@@ -72,6 +146,25 @@ TEST(ThesisCases, CompatibilityGainsMatchPrinted) {
                              << ", printed " << p;
       }
     std::cout << "eq. " << c.eq << ": worst relative difference " << worst << "\n";
+  }
+}
+
+// The library's case list (src/reproduce/thesis.cpp, what `magadcs reproduce` compares against)
+// carries the same printed gains, inertias and weights as the transcription: exactly, since both
+// are the printed decimals.
+TEST(ThesisCases, CaseListCarriesThePrintedGains) {
+  ASSERT_EQ(cases().size(), 5u);
+  for (const Case& c : cases()) {
+    int found = 0;
+    for (const auto& t : reproduce::thesis_cases()) {
+      if (t.K_equation != c.eq) continue;
+      ++found;
+      ASSERT_TRUE(t.K_printed.has_value()) << c.source;
+      EXPECT_EQ(*t.K_printed, c.K_printed) << c.source;
+      EXPECT_EQ(t.inertia_kgm2, c.inertia) << c.source;
+      EXPECT_EQ(t.Q, c.Q) << c.source;
+    }
+    EXPECT_EQ(found, 1) << c.source;
   }
 }
 
