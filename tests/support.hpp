@@ -7,8 +7,15 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
+#include <source_location>
 #include <sstream>
 #include <string>
+#include <string_view>
+#include <typeinfo>
+#include <utility>
+
+#include "magadcs/error.hpp"
 
 namespace magadcs::test {
 
@@ -39,6 +46,41 @@ inline std::string read_text(const std::string& path) {
   std::stringstream s;
   s << f.rdbuf();
   return s.str();
+}
+
+// "This call fails with this message": runs f, expects it to throw E (magadcs::Error unless
+// told otherwise) with a message that contains every one of `parts` (at least one: the input it
+// names, a field, key or file:line, and the cause), and returns the message for any further
+// check (empty when nothing, or something else, was thrown). Failures are reported at the
+// caller's line.
+template <class E = Error, class F>
+std::string expect_error(F&& f, std::initializer_list<std::string_view> parts,
+                         const std::source_location where = std::source_location::current()) {
+  const char* file = where.file_name();
+  const int line = static_cast<int>(where.line());
+  if (parts.size() == 0) ADD_FAILURE_AT(file, line) << "expect_error: give the parts of the message to check";
+  try {
+    std::forward<F>(f)();
+  } catch (const E& e) {
+    const std::string m = e.what();
+    for (const std::string_view p : parts)
+      if (m.find(p) == std::string::npos)
+        ADD_FAILURE_AT(file, line) << "want '" << p << "' in the message: " << m;
+    return m;
+  } catch (const std::exception& e) {
+    ADD_FAILURE_AT(file, line) << "threw " << typeid(e).name() << " (not the expected " << typeid(E).name()
+                               << "): " << e.what();
+    return {};
+  }
+  ADD_FAILURE_AT(file, line) << "no exception (expected " << typeid(E).name() << ")";
+  return {};
+}
+
+// The same with one part of the message to check.
+template <class E = Error, class F>
+std::string expect_error(F&& f, std::string_view part,
+                         const std::source_location where = std::source_location::current()) {
+  return expect_error<E>(std::forward<F>(f), {part}, where);
 }
 
 }  // namespace magadcs::test

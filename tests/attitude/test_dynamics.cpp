@@ -5,6 +5,7 @@
 
 #include "magadcs/attitude/dynamics.hpp"
 #include "magadcs/error.hpp"
+#include "support.hpp"
 
 namespace magadcs {
 namespace {
@@ -12,18 +13,13 @@ namespace {
 TEST(Inertia, BadMatricesAreErrors) {
   Eigen::Matrix3d asym = Eigen::Matrix3d::Identity();
   asym(0, 1) = 0.1;
-  EXPECT_THROW(Inertia{asym}, Error);
-  EXPECT_THROW(Inertia::diagonal(1, 1, -1), Error);
-  EXPECT_THROW(Inertia::diagonal(1, 1, 0), Error);
-  EXPECT_THROW(Inertia::diagonal(1, 1, 2.5), Error);  // 1 + 1 < 2.5: triangle inequality
-  EXPECT_THROW(Inertia{Eigen::Matrix3d::Zero()}, Error);
-  EXPECT_THROW(Inertia{Eigen::Matrix3d::Constant(NAN)}, Error);
+  test::expect_error([&] { Inertia{asym}; }, "inertia matrix is not symmetric");
+  test::expect_error([&] { Inertia::diagonal(1, 1, -1); }, "inertia matrix is not positive definite");
+  test::expect_error([&] { Inertia::diagonal(1, 1, 0); }, "inertia matrix is not positive definite");
+  test::expect_error([&] { Inertia::diagonal(1, 1, 2.5); }, "triangle");  // 1 + 1 < 2.5: triangle inequality
+  test::expect_error([&] { Inertia{Eigen::Matrix3d::Zero()}; }, "inertia matrix is zero");
+  test::expect_error([&] { Inertia{Eigen::Matrix3d::Constant(NAN)}; }, "inertia matrix is not finite");
   EXPECT_NO_THROW(Inertia::diagonal(1, 1, 2));  // a flat plate: J1 + J2 = J3
-  try {
-    Inertia::diagonal(1, 1, 2.5);
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("triangle"), std::string::npos) << e.what();
-  }
 }
 
 // Euler's equations: the full-matrix form (eq. 3.34) equals the principal-axis form (eq. 3.35)

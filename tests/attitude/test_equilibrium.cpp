@@ -8,6 +8,7 @@
 
 #include "magadcs/attitude/equilibrium.hpp"
 #include "magadcs/error.hpp"
+#include "support.hpp"
 
 namespace magadcs {
 namespace {
@@ -109,18 +110,12 @@ TEST(Equilibrium, CommandedAxisAssignments) {
 TEST(Equilibrium, CommandedAttitudeThatCannotBeHeld) {
   const Inertia I = Inertia::diagonal(1.0, 1.4, 0.6);
   const Quaternion q = Quaternion::from_axis_angle(Eigen::Vector3d(1.0, 1.0, 0.0), 20.0 * kDeg);
-  try {
-    (void)commanded_equilibrium(I, q, kWc, 1e-3, "attitude.target_q_bo");
-    FAIL() << "expected an error";
-  } catch (const Error& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find("attitude.target_q_bo"), std::string::npos) << m;
-    EXPECT_NE(m.find("N m"), std::string::npos) << m;
-    EXPECT_NE(m.find("nearest equilibrium"), std::string::npos) << m;
-    EXPECT_NE(m.find("20 deg"), std::string::npos) << m;
-  }
-  EXPECT_THROW((void)commanded_equilibrium(I, q, 0.0), Error);
-  EXPECT_THROW((void)commanded_equilibrium(I, q, kWc, -1.0), Error);
+  test::expect_error([&] { (void)commanded_equilibrium(I, q, kWc, 1e-3, "attitude.target_q_bo"); },
+                     {"attitude.target_q_bo", "N m", "nearest equilibrium", "20 deg"});
+  test::expect_error([&] { (void)commanded_equilibrium(I, q, 0.0); },
+                     "target attitude: the orbital rate must be positive");
+  test::expect_error([&] { (void)commanded_equilibrium(I, q, kWc, -1.0); },
+                     "target attitude: the tolerance must be finite and >= 0");
 }
 
 // Two equal principal moments: the axes in that plane are arbitrary, and the ones nearest the
@@ -153,13 +148,14 @@ namespace {
 // refused before any equilibrium is sought, naming the cause.
 TEST(Equilibrium, SingularInertiaIsRefused) {
   const Eigen::Matrix3d R = Quaternion::from_axis_angle(Eigen::Vector3d(1.0, 2.0, 3.0), 0.4).matrix();
-  try {
-    (void)Inertia(R * Eigen::Vector3d(1.0, 1.0, 0.0).asDiagonal() * R.transpose(), "spacecraft.inertia_kgm2");
-    FAIL() << "a singular inertia was accepted";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("positive definite"), std::string::npos) << e.what();
-  }
-  EXPECT_THROW((void)Inertia(R * Eigen::Vector3d(1.0, 1.0, 3.0).asDiagonal() * R.transpose()), Error);  // 1 + 1 < 3
+  test::expect_error(
+      [&] {
+        (void)Inertia(R * Eigen::Vector3d(1.0, 1.0, 0.0).asDiagonal() * R.transpose(),
+                      "spacecraft.inertia_kgm2");
+      },
+      "positive definite");
+  test::expect_error([&] { (void)Inertia(R * Eigen::Vector3d(1.0, 1.0, 3.0).asDiagonal() * R.transpose()); },
+                     {"principal moments 1, 1, 3", "triangle inequality"});  // 1 + 1 < 3
 }
 
 }  // namespace

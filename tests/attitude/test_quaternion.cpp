@@ -7,6 +7,7 @@
 
 #include "magadcs/attitude/quaternion.hpp"
 #include "magadcs/error.hpp"
+#include "support.hpp"
 
 namespace magadcs {
 namespace {
@@ -118,12 +119,17 @@ TEST(Quaternion, HamiltonConversionAtTheEdges) {
 }
 
 TEST(Quaternion, BadInputIsAnError) {
-  EXPECT_THROW((void)Quaternion(0, 0, 0, 0).normalized(), Error);
-  EXPECT_THROW((void)Quaternion(0, 0, 0, 0).matrix(), Error);
-  EXPECT_THROW((void)Quaternion(NAN, 0, 0, 1).matrix(), Error);
-  EXPECT_THROW((void)Quaternion::from_axis_angle({0, 0, 0}, 1.0), Error);
-  EXPECT_THROW((void)Quaternion::from_axis_angle({1, 0, 0}, INFINITY), Error);
-  EXPECT_THROW((void)Quaternion::from_matrix(Eigen::Matrix3d::Constant(NAN)), Error);
+  test::expect_error([&] { (void)Quaternion(0, 0, 0, 0).normalized(); }, "quaternion is zero");
+  test::expect_error([&] { (void)Quaternion(0, 0, 0, 0).matrix(); }, "quaternion is zero");
+  test::expect_error([&] { (void)Quaternion(NAN, 0, 0, 1).matrix(); }, "quaternion is not finite");
+  test::expect_error([&] { (void)Quaternion::from_axis_angle({0, 0, 0}, 1.0); }, "rotation axis is zero");
+  test::expect_error(
+      [&] {
+        (void)Quaternion::from_axis_angle({1, 0, 0}, INFINITY);
+      },
+      "axis or angle is not finite");
+  test::expect_error([&] { (void)Quaternion::from_matrix(Eigen::Matrix3d::Constant(NAN)); },
+                     "rotation matrix is not finite");
 }
 
 // Euler 1-2-3: R = R3(psi) R2(theta) R1(phi); round trips, and small angles ~ 2 q (the

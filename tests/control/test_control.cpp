@@ -11,6 +11,7 @@
 #include "magadcs/field/loaders.hpp"
 #include "magadcs/orbit/elements.hpp"
 #include "magadcs/sim/simulator.hpp"
+#include "support.hpp"
 
 namespace magadcs::control {
 namespace {
@@ -46,9 +47,21 @@ TEST(Actuation, MappingAgreesWithEq537) {
 }
 
 TEST(Actuation, ZeroFieldIsAnError) {
-  EXPECT_THROW((void)moment_from_torque({1, 0, 0}, Eigen::Vector3d::Zero()), Error);
-  EXPECT_THROW((void)moment_from_mapping({1, 0, 0}, Eigen::Vector3d::Zero()), Error);
-  EXPECT_THROW((void)moment_from_mapping({1, 0, 0}, Eigen::Vector3d(NAN, 0, 0)), Error);
+  test::expect_error(
+      [&] {
+        (void)moment_from_torque({1, 0, 0}, Eigen::Vector3d::Zero());
+      },
+      {"magnetic field is zero", "eq. 4.13"});
+  test::expect_error(
+      [&] {
+        (void)moment_from_mapping({1, 0, 0}, Eigen::Vector3d::Zero());
+      },
+      {"magnetic field is zero", "eq. 4.13, 5.4"});
+  test::expect_error(
+      [&] {
+        (void)moment_from_mapping({1, 0, 0}, Eigen::Vector3d(NAN, 0, 0));
+      },
+      "magnetic field is not finite");
 }
 
 TEST(Actuation, LimitsClipOrScale) {
@@ -59,7 +72,8 @@ TEST(Actuation, LimitsClipOrScale) {
   lim.keep_direction = true;
   EXPECT_LT((apply_limits(M, lim) - M * 0.5).norm(), 1e-15);
   EXPECT_LT((apply_limits(M, MomentLimits{}) - M).norm(), 1e-15);  // no limits
-  EXPECT_THROW((void)apply_limits(Eigen::Vector3d(NAN, 0, 0), lim), Error);
+  test::expect_error([&] { (void)apply_limits(Eigen::Vector3d(NAN, 0, 0), lim); },
+                     "commanded magnetic moment is not finite");
 }
 
 TEST(PdLaw, Eq540WithFullGains) {
@@ -73,8 +87,10 @@ TEST(PdLaw, Eq540WithFullGains) {
   EXPECT_LT((pd.demand(q, w) + Kp * theta + Kd * w).norm(), 1e-15);
   // -q is the same attitude: the same demand
   EXPECT_LT((pd.demand(Quaternion(-q.coeffs()), w) - pd.demand(q, w)).norm(), 1e-15);
-  EXPECT_THROW(PdController(Eigen::Matrix3d::Constant(NAN), Kd, MomentLaw::mapping), Error);
-  EXPECT_THROW(PdController(Kp, Kd, MomentLaw::mapping, -1.0), Error);
+  test::expect_error([&] { PdController(Eigen::Matrix3d::Constant(NAN), Kd, MomentLaw::mapping); },
+                     "P-D controller: gains are not finite");
+  test::expect_error([&] { PdController(Kp, Kd, MomentLaw::mapping, -1.0); },
+                     "P-D controller: sample period must be >= 0");
 }
 
 // A sampled controller with internal state: called exactly once per sample period, its

@@ -11,6 +11,7 @@
 #include "control/thesis_periodic.hpp"
 #include "magadcs/design/floquet.hpp"
 #include "magadcs/error.hpp"
+#include "support.hpp"
 
 namespace {
 
@@ -18,16 +19,6 @@ using namespace magadcs::control;
 using magadcs_test::ThesisPeriodic;
 
 double rel(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return (a - b).norm() / b.norm(); }
-
-template <class F>
-void expect_error_naming(F&& f, const std::string& field) {
-  try {
-    f();
-    ADD_FAILURE() << "no magadcs::Error for bad " << field;
-  } catch (const magadcs::Error& e) {
-    EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
-  }
-}
 
 FloquetOptions rkf78_tight() {
   FloquetOptions o;
@@ -270,59 +261,59 @@ TEST(FloquetBadInput, ErrorsNameTheField) {
   const double T = s.period();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  expect_error_naming([&] { floquet(F, G, K, 0.0, 0.0); }, "period_s");
-  expect_error_naming([&] { floquet(F, G, K, 0.0, -T); }, "period_s");
-  expect_error_naming([&] { floquet(F, G, K, 0.0, nan); }, "period_s");
-  expect_error_naming([&] { floquet(F, G, K, 0.0, inf); }, "period_s");
-  expect_error_naming([&] { floquet(F, G, K, nan, T); }, "t0_s");
+  magadcs::test::expect_error([&] { floquet(F, G, K, 0.0, 0.0); }, "period_s");
+  magadcs::test::expect_error([&] { floquet(F, G, K, 0.0, -T); }, "period_s");
+  magadcs::test::expect_error([&] { floquet(F, G, K, 0.0, nan); }, "period_s");
+  magadcs::test::expect_error([&] { floquet(F, G, K, 0.0, inf); }, "period_s");
+  magadcs::test::expect_error([&] { floquet(F, G, K, nan, T); }, "t0_s");
   FloquetOptions o;
   o.periods = 0;
-  expect_error_naming([&] { floquet(F, G, K, 0.0, T, o); }, "periods");
+  magadcs::test::expect_error([&] { floquet(F, G, K, 0.0, T, o); }, "periods");
   o = {};
   o.step_s = -1.0;
-  expect_error_naming([&] { floquet(F, G, K, 0.0, T, o); }, "step_s");
+  magadcs::test::expect_error([&] { floquet(F, G, K, 0.0, T, o); }, "step_s");
   o.step_s = nan;
-  expect_error_naming([&] { floquet(F, G, K, 0.0, T, o); }, "step_s");
+  magadcs::test::expect_error([&] { floquet(F, G, K, 0.0, T, o); }, "step_s");
   o = {};
   o.rk4_tolerance = 0.0;
-  expect_error_naming([&] { floquet(F, G, K, 0.0, T, o); }, "rk4_tolerance");
+  magadcs::test::expect_error([&] { floquet(F, G, K, 0.0, T, o); }, "rk4_tolerance");
   o = rkf78_tight();
   o.rtol = 0.0;
-  expect_error_naming([&] { floquet(F, G, K, 0.0, T, o); }, "rtol");
+  magadcs::test::expect_error([&] { floquet(F, G, K, 0.0, T, o); }, "rtol");
   o = rkf78_tight();
   o.atol = -1.0;
-  expect_error_naming([&] { floquet(F, G, K, 0.0, T, o); }, "atol");
+  magadcs::test::expect_error([&] { floquet(F, G, K, 0.0, T, o); }, "atol");
   Mat6 Fb = F;
   Fb(3, 0) = nan;
-  expect_error_naming([&] { floquet(Fb, G, K, 0.0, T); }, "F has");
+  magadcs::test::expect_error([&] { floquet(Fb, G, K, 0.0, T); }, "F has");
   Mat36 Kb = K;
   Kb(1, 4) = inf;
-  expect_error_naming([&] { floquet(F, G, Kb, 0.0, T); }, "K has");
+  magadcs::test::expect_error([&] { floquet(F, G, Kb, 0.0, T); }, "K has");
   const InputMatrixFn Gb = [&](double t) {
     Mat63 g = s.G(t);
     if (t > 1000.0) g(4, 1) = nan;
     return g;
   };
-  expect_error_naming([&] { floquet(F, Gb, K, 0.0, T); }, "G(t)");
-  expect_error_naming([&] { floquet(F, Gb, K, 0.0, T, rkf78_tight()); }, "G(t)");
-  expect_error_naming([&] { floquet(F, InputMatrixFn{}, K, 0.0, T); }, "G is empty");
+  magadcs::test::expect_error([&] { floquet(F, Gb, K, 0.0, T); }, "G(t)");
+  magadcs::test::expect_error([&] { floquet(F, Gb, K, 0.0, T, rkf78_tight()); }, "G(t)");
+  magadcs::test::expect_error([&] { floquet(F, InputMatrixFn{}, K, 0.0, T); }, "G is empty");
   // SampledInput
-  expect_error_naming([&] { SampledInput(G, 0.0, T, 0.0); }, "step_s");
-  expect_error_naming([&] { SampledInput(G, 0.0, T, -2.0); }, "step_s");
-  expect_error_naming([&] { SampledInput(G, 0.0, -T, 2.0); }, "period_s");
-  expect_error_naming([&] { SampledInput(G, 0.0, T, 2.0, 0); }, "periods");
-  expect_error_naming([&] { SampledInput(Gb, 0.0, T, 2.0); }, "G(t)");
+  magadcs::test::expect_error([&] { SampledInput(G, 0.0, T, 0.0); }, "step_s");
+  magadcs::test::expect_error([&] { SampledInput(G, 0.0, T, -2.0); }, "step_s");
+  magadcs::test::expect_error([&] { SampledInput(G, 0.0, -T, 2.0); }, "period_s");
+  magadcs::test::expect_error([&] { SampledInput(G, 0.0, T, 2.0, 0); }, "periods");
+  magadcs::test::expect_error([&] { SampledInput(Gb, 0.0, T, 2.0); }, "G(t)");
   // a step this fine for the span (a loop too fast for it) was std::bad_alloc: a bounded table
-  expect_error_naming([&] { SampledInput(G, 0.0, T, 1e-4); }, "more than the limit of 1e7");
+  magadcs::test::expect_error([&] { SampledInput(G, 0.0, T, 1e-4); }, "more than the limit of 1e7");
   const SampledInput Gs(G, 0.0, T, 10.0);
-  expect_error_naming([&] { floquet(Fb, Gs, K); }, "F has");
-  expect_error_naming([&] { floquet(F, Gs, Kb); }, "K has");
+  magadcs::test::expect_error([&] { floquet(Fb, Gs, K); }, "F has");
+  magadcs::test::expect_error([&] { floquet(F, Gs, Kb); }, "K has");
   // general n
   auto A = [](double) { return Eigen::MatrixXd::Identity(2, 2); };
-  expect_error_naming([&] { floquet_general(A, 0, 0.0, 1.0); }, "n must");
-  expect_error_naming([&] { floquet_general(A, 3, 0.0, 1.0); }, "A(t)");
-  expect_error_naming([&] { floquet_general(A, 2, 0.0, 0.0); }, "period_s");
-  expect_error_naming(
+  magadcs::test::expect_error([&] { floquet_general(A, 0, 0.0, 1.0); }, "n must");
+  magadcs::test::expect_error([&] { floquet_general(A, 3, 0.0, 1.0); }, "A(t)");
+  magadcs::test::expect_error([&] { floquet_general(A, 2, 0.0, 0.0); }, "period_s");
+  magadcs::test::expect_error(
       [&] {
         floquet_general([](double) { return Eigen::MatrixXd::Constant(2, 2, std::nan("")); }, 2, 0.0, 1.0);
       },

@@ -10,6 +10,7 @@
 #include "magadcs/field/loaders.hpp"
 #include "magadcs/orbit/elements.hpp"
 #include "magadcs/sim/simulator.hpp"
+#include "support.hpp"
 
 namespace magadcs::control {
 namespace {
@@ -123,7 +124,8 @@ TEST(FullInertia, CommandedEquilibrium) {
   LinearModel m(sc);
   EXPECT_NEAR(m.sigma()[1], (1.4 - 1.0) / 0.6, 1e-14);
   sc.q_bo_target = Quaternion::from_axis_angle(Eigen::Vector3d::UnitX(), 45.0 * kDeg);
-  EXPECT_THROW((void)sim::equilibrium(sc), Error);
+  test::expect_error([&] { (void)sim::equilibrium(sc); },
+                     {"target attitude q_bo: not an equilibrium", "N m"});
 }
 
 }  // namespace

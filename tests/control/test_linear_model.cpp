@@ -10,6 +10,7 @@
 #include "magadcs/field/loaders.hpp"
 #include "magadcs/orbit/elements.hpp"
 #include "magadcs/sim/simulator.hpp"
+#include "support.hpp"
 
 namespace magadcs::control {
 namespace {
@@ -133,14 +134,8 @@ TEST(LinearModel, AgreesWithNonlinearNearEquilibrium) {
     sim::Scenario many = sc;
     many.duration_s = 1e9;
     many.output_step_s = 1e-6;
-    try {
-      (void)simulate_linear(many, d, LinearKind::ltv);
-      ADD_FAILURE() << "no error for 1e15 samples";
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find("asks for 1e+15 history samples, more than the limit of 1e7"),
-                std::string::npos)
-          << e.what();
-    }
+    test::expect_error([&] { (void)simulate_linear(many, d, LinearKind::ltv); },
+                       "asks for 1e+15 history samples, more than the limit of 1e7");
   }
 }
 
@@ -149,45 +144,17 @@ TEST(LinearModel, RejectsBadInput) {
   // a commanded attitude that is no equilibrium (30 deg of pitch): the torque it needs is named
   sim::Scenario off = sc;
   off.q_bo_target = Quaternion::from_axis_angle(Eigen::Vector3d::UnitY(), 30.0 * kDeg);
-  EXPECT_THROW(
-      {
-        try {
-          LinearModel m(off);
-        } catch (const Error& e) {
-          EXPECT_NE(std::string(e.what()).find("not an equilibrium"), std::string::npos) << e.what();
-          EXPECT_NE(std::string(e.what()).find("N m"), std::string::npos) << e.what();
-          throw;
-        }
-      },
-      Error);
+  test::expect_error([&] { LinearModel m(off); }, {"not an equilibrium", "N m"});
   LinearModelOptions o;
   o.orbits = 0;
-  EXPECT_THROW(LinearModel(sc, o), Error);
+  test::expect_error([&] { LinearModel(sc, o); }, "linear model: orbits must be >= 1 (got 0)");
   // a field that vanishes (eq. 5.4 divides by |B|)
   const LinearModel good(sc);
-  EXPECT_THROW(
-      {
-        try {
-          (void)good.G_of_field(Eigen::Vector3d::Zero());
-        } catch (const Error& e) {
-          EXPECT_NE(std::string(e.what()).find("eq. 5.4"), std::string::npos) << e.what();
-          throw;
-        }
-      },
-      Error);
+  test::expect_error([&] { (void)good.G_of_field(Eigen::Vector3d::Zero()); }, "eq. 5.4");
   // an orbit with no period
   sim::Scenario hyp = sc;
   hyp.orbit0.v_eci_mps *= 1.5;
-  EXPECT_THROW(
-      {
-        try {
-          LinearModel m(hyp);
-        } catch (const Error& e) {
-          EXPECT_NE(std::string(e.what()).find("no period"), std::string::npos) << e.what();
-          throw;
-        }
-      },
-      Error);
+  test::expect_error([&] { LinearModel m(hyp); }, "no period");
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include "magadcs/design/floquet.hpp"
 #include "magadcs/design/optimize.hpp"
 #include "magadcs/error.hpp"
+#include "support.hpp"
 
 namespace {
 
@@ -36,16 +37,6 @@ double rkf78_cost(const QProblem& p, const Mat36& K) {
   o.rtol = 1e-12;
   o.atol = 1e-14;
   return multiplier_cost(floquet(p.F, p.G, K, p.t0_s, p.period_s, o));
-}
-
-template <class F>
-void expect_error_naming(F&& f, const std::string& field) {
-  try {
-    f();
-    ADD_FAILURE() << "no magadcs::Error for bad " << field;
-  } catch (const magadcs::Error& e) {
-    EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
-  }
 }
 
 TEST(QOptimizeLqr, GainStabilisesTheAveragedModel) {
@@ -144,65 +135,65 @@ TEST(QOptimizeBadInput, ErrorsNameTheField) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   QProblem p = good;
   p.q0_diag(2) = -1.0;
-  expect_error_naming([&] { optimize_q_nelder_mead(p); }, "q0_diag(2)");
+  magadcs::test::expect_error([&] { optimize_q_nelder_mead(p); }, "q0_diag(2)");
   p = good;
   p.q0_diag(5) = nan;
-  expect_error_naming([&] { optimize_q_eigenvector(p); }, "q0_diag(5)");
+  magadcs::test::expect_error([&] { optimize_q_eigenvector(p); }, "q0_diag(5)");
   p = good;
   p.F(3, 0) = nan;
-  expect_error_naming([&] { optimize_q_nelder_mead(p); }, "F has");
+  magadcs::test::expect_error([&] { optimize_q_nelder_mead(p); }, "F has");
   p = good;
   p.G_bar(4, 1) = nan;
-  expect_error_naming([&] { optimize_q_nelder_mead(p); }, "G_bar");
+  magadcs::test::expect_error([&] { optimize_q_nelder_mead(p); }, "G_bar");
   p = good;
   p.R(0, 0) = nan;
-  expect_error_naming([&] { optimize_q_nelder_mead(p); }, "R has");
+  magadcs::test::expect_error([&] { optimize_q_nelder_mead(p); }, "R has");
   p = good;
   p.G = nullptr;
-  expect_error_naming([&] { optimize_q_nelder_mead(p); }, "G is empty");
+  magadcs::test::expect_error([&] { optimize_q_nelder_mead(p); }, "G is empty");
   p = good;
   p.period_s = 0.0;
-  expect_error_naming([&] { optimize_q_nelder_mead(p); }, "period_s");
+  magadcs::test::expect_error([&] { optimize_q_nelder_mead(p); }, "period_s");
   p = good;
   p.periods = 0;
-  expect_error_naming([&] { optimize_q_nelder_mead(p); }, "periods");
+  magadcs::test::expect_error([&] { optimize_q_nelder_mead(p); }, "periods");
   // A starting Q whose Riccati equation has no stabilising solution: no input at all.
   p = good;
   p.G_bar.setZero();
-  expect_error_naming([&] { optimize_q_nelder_mead(p); }, "starting Q");
+  magadcs::test::expect_error([&] { optimize_q_nelder_mead(p); }, "starting Q");
   QOptimizeOptions o;
   o.max_evaluations = 0;
-  expect_error_naming([&] { optimize_q_nelder_mead(good, o); }, "max_evaluations");
+  magadcs::test::expect_error([&] { optimize_q_nelder_mead(good, o); }, "max_evaluations");
   o = {};
   o.initial_step = 0.0;
-  expect_error_naming([&] { optimize_q_nelder_mead(good, o); }, "initial_step");
+  magadcs::test::expect_error([&] { optimize_q_nelder_mead(good, o); }, "initial_step");
   o = {};
   o.rk4_tolerance = -1.0;
-  expect_error_naming([&] { optimize_q_nelder_mead(good, o); }, "rk4_tolerance");
+  magadcs::test::expect_error([&] { optimize_q_nelder_mead(good, o); }, "rk4_tolerance");
   o = {};
   o.step_margin = 0.5;
-  expect_error_naming([&] { optimize_q_nelder_mead(good, o); }, "step_margin");
+  magadcs::test::expect_error([&] { optimize_q_nelder_mead(good, o); }, "step_margin");
   o = {};
   o.xtol_log = nan;
-  expect_error_naming([&] { optimize_q_nelder_mead(good, o); }, "xtol_log");
+  magadcs::test::expect_error([&] { optimize_q_nelder_mead(good, o); }, "xtol_log");
   o = {};
   o.infeasible_cost = 0.0;
-  expect_error_naming([&] { optimize_q_nelder_mead(good, o); }, "infeasible_cost");
+  magadcs::test::expect_error([&] { optimize_q_nelder_mead(good, o); }, "infeasible_cost");
   EigenvectorOptions e;
   e.factor = 1.0;
-  expect_error_naming([&] { optimize_q_eigenvector(good, e); }, "factor");
+  magadcs::test::expect_error([&] { optimize_q_eigenvector(good, e); }, "factor");
   e = {};
   e.min_factor = 0.9;
-  expect_error_naming([&] { optimize_q_eigenvector(good, e); }, "min_factor");
+  magadcs::test::expect_error([&] { optimize_q_eigenvector(good, e); }, "min_factor");
   e = {};
   e.max_iterations = 0;
-  expect_error_naming([&] { optimize_q_eigenvector(good, e); }, "max_iterations");
+  magadcs::test::expect_error([&] { optimize_q_eigenvector(good, e); }, "max_iterations");
   const GainConstraintFn c = [](const Mat36& K) { return K.norm(); };
-  expect_error_naming([&] { optimize_q_constrained(good, GainConstraintFn{}, 1.0); }, "constraint");
-  expect_error_naming([&] { optimize_q_constrained(good, c, nan); }, "limit");
+  magadcs::test::expect_error([&] { optimize_q_constrained(good, GainConstraintFn{}, 1.0); }, "constraint");
+  magadcs::test::expect_error([&] { optimize_q_constrained(good, c, nan); }, "limit");
   Vec6 q = good.q0_diag;
   q(0) = 0.0;
-  expect_error_naming([&] { lqr_gain(good.F, good.G_bar, q, good.R); }, "q_diag(0)");
+  magadcs::test::expect_error([&] { lqr_gain(good.F, good.G_bar, q, good.R); }, "q_diag(0)");
 }
 
 }  // namespace
@@ -263,28 +254,28 @@ TEST(PdOptimize, DiagonalAndFullGainsLowerTheCost) {
 }
 
 TEST(PdOptimize, BadInput) {
-  expect_error_naming(
+  magadcs::test::expect_error(
       [] {
         PdGainProblem p = pd_problem(true);
         p.Kp0(0, 0) = std::nan("");
         (void)optimize_pd_gains(p);
       },
       "Kp0");
-  expect_error_naming(
+  magadcs::test::expect_error(
       [] {
         PdGainProblem p = pd_problem(true);
         p.Kd0.setZero();
         (void)optimize_pd_gains(p);
       },
       "non-zero diagonal");
-  expect_error_naming(
+  magadcs::test::expect_error(
       [] {
         PdGainProblem p = pd_problem(false);
         p.gain_scale = 0.0;
         (void)optimize_pd_gains(p);
       },
       "gain_scale");
-  expect_error_naming(
+  magadcs::test::expect_error(
       [] {
         PdGainProblem p = pd_problem(false);
         p.period_s = -1.0;

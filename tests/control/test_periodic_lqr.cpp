@@ -5,11 +5,12 @@
 #include <cmath>
 #include <iostream>
 
-#include "magadcs/design/design.hpp"
 #include "magadcs/control/periodic_lqr.hpp"
+#include "magadcs/design/design.hpp"
 #include "magadcs/error.hpp"
 #include "magadcs/orbit/elements.hpp"
 #include "magadcs/reproduce/thesis.hpp"
+#include "support.hpp"
 
 namespace magadcs::control {
 namespace {
@@ -44,11 +45,16 @@ TEST(GainTable, InterpolatesQuadraticsExactlyAndWrapsPeriodically) {
   EXPECT_GT(worst, 1e-9);  // it is an interpolation, not the function
   EXPECT_NEAR(w.span_s(), T, 1e-9);
   EXPECT_NEAR(w.mean()(0, 0), 0.0, 1e-12);
-  EXPECT_THROW(GainTable(0.0, 1.0, {GainTable::Gain::Zero()}), Error);
-  EXPECT_THROW(GainTable(0.0, 0.0, {GainTable::Gain::Zero(), GainTable::Gain::Zero()}), Error);
+  test::expect_error([&] { GainTable(0.0, 1.0, {GainTable::Gain::Zero()}); },
+                     "gain table: needs at least 2 nodes (got 1)");
+  test::expect_error(
+      [&] {
+        GainTable(0.0, 0.0, {GainTable::Gain::Zero(), GainTable::Gain::Zero()});
+      },
+      "gain table: the step must be positive and finite");
   std::vector<GainTable::Gain> bad(3, GainTable::Gain::Zero());
   bad[1](0, 0) = std::nan("");
-  EXPECT_THROW(GainTable(0.0, 1.0, bad), Error);
+  test::expect_error([&] { GainTable(0.0, 1.0, bad); }, "gain table: the gain at node 1 is not finite");
 }
 
 // Every LQR case of the thesis (physical conventions): the periodic design is Floquet-stable,
@@ -134,13 +140,16 @@ TEST(PeriodicLqr, BadInput) {
   DesignSpec spec = reproduce::case_spec(c, Conventions::physical);
   spec.kind = LawKind::periodic_lqr;
   spec.gain_step_s = 0.0;
-  EXPECT_THROW((void)design(sc, spec), Error);
+  test::expect_error([&] { (void)design(sc, spec); }, "gain_step_s must be positive");
   spec.gain_step_s = 10.0;
   spec.K = Mat36::Zero();
-  EXPECT_THROW((void)design(sc, spec), Error);
+  test::expect_error([&] { (void)design(sc, spec); },
+                     "a periodic LQR is designed from Q and R, not given gains K");
   spec.K.reset();
-  EXPECT_THROW((void)make_controller(spec, Mat36::Zero(), Equilibrium{}), Error);
-  EXPECT_THROW(PeriodicLqrController(nullptr, MomentLaw::mapping), Error);
+  test::expect_error([&] { (void)make_controller(spec, Mat36::Zero(), Equilibrium{}); },
+                     "make_controller: a periodic LQR needs its design's gain table");
+  test::expect_error([&] { PeriodicLqrController(nullptr, MomentLaw::mapping); },
+                     "periodic LQR controller: no gain table");
 }
 
 }  // namespace

@@ -365,16 +365,6 @@ TEST(PeriodicRiccati, CubeSatScaleInertia) {
 }
 
 // ---- errors ---------------------------------------------------------------------------------------
-template <class F>
-void expect_error_naming(F&& f, const std::string& what) {
-  try {
-    f();
-    ADD_FAILURE() << "no Error (expected one naming '" << what << "')";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
-  }
-}
-
 TEST(PeriodicRiccatiBadInput, ErrorsNameTheArgument) {
   const Rotated s;
   const Fn A = s.A(), B = s.B();
@@ -383,15 +373,15 @@ TEST(PeriodicRiccatiBadInput, ErrorsNameTheArgument) {
                inf = std::numeric_limits<double>::infinity();
   auto solve = [&](const Fn& a, const Fn& b, const MatrixXd& q, const MatrixXd& r, double t0, double per,
                    PeriodicRiccatiOptions o = {}) { (void)solve_periodic_riccati(a, b, q, r, t0, per, o); };
-  expect_error_naming([&] { solve(Fn(), B, Q, R, 0, T); }, "A is empty");
-  expect_error_naming([&] { solve(A, Fn(), Q, R, 0, T); }, "B is empty");
+  test::expect_error([&] { solve(Fn(), B, Q, R, 0, T); }, "A is empty");
+  test::expect_error([&] { solve(A, Fn(), Q, R, 0, T); }, "B is empty");
   // sizes
-  expect_error_naming([&] { solve(A, B, MatrixXd::Identity(2, 3), R, 0, T); }, "Q must be square");
-  expect_error_naming([&] { solve(A, B, MatrixXd(), R, 0, T); }, "Q must be square");
-  expect_error_naming([&] { solve(A, B, Q, MatrixXd::Identity(1, 2), 0, T); }, "R must be square");
-  expect_error_naming([&] { solve(A, B, MatrixXd::Identity(3, 3), R, 0, T); }, "A(t) at t = 0 s is 2 x 2");
-  expect_error_naming([&] { solve(A, B, Q, MatrixXd::Identity(2, 2), 0, T); }, "B(t) at t = 0 s is 2 x 1");
-  expect_error_naming(
+  test::expect_error([&] { solve(A, B, MatrixXd::Identity(2, 3), R, 0, T); }, "Q must be square");
+  test::expect_error([&] { solve(A, B, MatrixXd(), R, 0, T); }, "Q must be square");
+  test::expect_error([&] { solve(A, B, Q, MatrixXd::Identity(1, 2), 0, T); }, "R must be square");
+  test::expect_error([&] { solve(A, B, MatrixXd::Identity(3, 3), R, 0, T); }, "A(t) at t = 0 s is 2 x 2");
+  test::expect_error([&] { solve(A, B, Q, MatrixXd::Identity(2, 2), 0, T); }, "B(t) at t = 0 s is 2 x 1");
+  test::expect_error(
       [&] {
         solve([](double) { return MatrixXd::Identity(2, 2); },
               [](double t) -> MatrixXd { return t > 1.0 ? MatrixXd::Zero(2, 2) : MatrixXd::Ones(2, 1); }, Q,
@@ -401,16 +391,16 @@ TEST(PeriodicRiccatiBadInput, ErrorsNameTheArgument) {
   // non-finite
   MatrixXd Qn = Q;
   Qn(0, 1) = Qn(1, 0) = nan;
-  expect_error_naming([&] { solve(A, B, Qn, R, 0, T); }, "Q has a non-finite entry");
-  expect_error_naming([&] { solve(A, B, Q, MatrixXd::Constant(1, 1, inf), 0, T); },
-                      "R has a non-finite entry");
-  expect_error_naming(
+  test::expect_error([&] { solve(A, B, Qn, R, 0, T); }, "Q has a non-finite entry");
+  test::expect_error([&] { solve(A, B, Q, MatrixXd::Constant(1, 1, inf), 0, T); },
+                     "R has a non-finite entry");
+  test::expect_error(
       [&] {
         solve([&](double t) -> MatrixXd { return t > 2.0 ? MatrixXd::Constant(2, 2, nan) : A(t); }, B, Q, R,
               0, T);
       },
       "A(t) has a non-finite entry at t = ");
-  expect_error_naming(
+  test::expect_error(
       [&] {
         solve(
             A, [&](double t) -> MatrixXd { return t > 0.5 ? MatrixXd::Constant(2, 1, inf) : B(t); }, Q, R, 0,
@@ -418,14 +408,14 @@ TEST(PeriodicRiccatiBadInput, ErrorsNameTheArgument) {
       },
       "B(t) has a non-finite entry at t = ");
   // definiteness and symmetry
-  expect_error_naming([&] { solve(A, B, (Eigen::Matrix2d() << 1, 0, 0, -1e-3).finished(), R, 0, T); },
-                      "Q is not positive semi-definite");
-  expect_error_naming([&] { solve(A, B, (Eigen::Matrix2d() << 1, 0.5, 0.4, 1).finished(), R, 0, T); },
-                      "Q is not symmetric");
-  expect_error_naming([&] { solve(A, B, Q, MatrixXd::Zero(1, 1), 0, T); }, "R is not positive definite");
-  expect_error_naming([&] { solve(A, B, Q, MatrixXd::Constant(1, 1, -1), 0, T); },
-                      "R is not positive definite");
-  expect_error_naming(
+  test::expect_error([&] { solve(A, B, (Eigen::Matrix2d() << 1, 0, 0, -1e-3).finished(), R, 0, T); },
+                     "Q is not positive semi-definite");
+  test::expect_error([&] { solve(A, B, (Eigen::Matrix2d() << 1, 0.5, 0.4, 1).finished(), R, 0, T); },
+                     "Q is not symmetric");
+  test::expect_error([&] { solve(A, B, Q, MatrixXd::Zero(1, 1), 0, T); }, "R is not positive definite");
+  test::expect_error([&] { solve(A, B, Q, MatrixXd::Constant(1, 1, -1), 0, T); },
+                     "R is not positive definite");
+  test::expect_error(
       [&] {
         solve(
             A, [](double) -> MatrixXd { return MatrixXd::Ones(2, 2); }, Q,
@@ -433,33 +423,33 @@ TEST(PeriodicRiccatiBadInput, ErrorsNameTheArgument) {
       },
       "R is not symmetric");
   // time arguments
-  expect_error_naming([&] { solve(A, B, Q, R, nan, T); }, "t0_s is not finite");
-  expect_error_naming([&] { solve(A, B, Q, R, inf, T); }, "t0_s is not finite");
-  expect_error_naming([&] { solve(A, B, Q, R, 0, 0.0); }, "period_s must be positive");
-  expect_error_naming([&] { solve(A, B, Q, R, 0, -T); }, "period_s must be positive");
-  expect_error_naming([&] { solve(A, B, Q, R, 0, nan); }, "period_s must be positive");
-  expect_error_naming([&] { solve(A, B, Q, R, 0, inf); }, "period_s must be positive");
+  test::expect_error([&] { solve(A, B, Q, R, nan, T); }, "t0_s is not finite");
+  test::expect_error([&] { solve(A, B, Q, R, inf, T); }, "t0_s is not finite");
+  test::expect_error([&] { solve(A, B, Q, R, 0, 0.0); }, "period_s must be positive");
+  test::expect_error([&] { solve(A, B, Q, R, 0, -T); }, "period_s must be positive");
+  test::expect_error([&] { solve(A, B, Q, R, 0, nan); }, "period_s must be positive");
+  test::expect_error([&] { solve(A, B, Q, R, 0, inf); }, "period_s must be positive");
   // options
   PeriodicRiccatiOptions o;
   o.nodes = -1;
-  expect_error_naming([&] { solve(A, B, Q, R, 0, T, o); }, "options.nodes");
+  test::expect_error([&] { solve(A, B, Q, R, 0, T, o); }, "options.nodes");
   o = {};
   o.substeps = -2;
-  expect_error_naming([&] { solve(A, B, Q, R, 0, T, o); }, "options.substeps");
+  test::expect_error([&] { solve(A, B, Q, R, 0, T, o); }, "options.substeps");
   for (double tol : {0.0, -1e-10, 1e-2, nan}) {
     o = {};
     o.tolerance = tol;
-    expect_error_naming([&] { solve(A, B, Q, R, 0, T, o); }, "options.tolerance");
+    test::expect_error([&] { solve(A, B, Q, R, 0, T, o); }, "options.tolerance");
   }
   o = {};
   o.max_doublings = 0;
-  expect_error_naming([&] { solve(A, B, Q, R, 0, T, o); }, "options.max_doublings");
+  test::expect_error([&] { solve(A, B, Q, R, 0, T, o); }, "options.max_doublings");
   // the result's own inputs
   const PeriodicRiccatiResult r = solve_periodic_riccati(A, B, Q, R, 0, T);
-  expect_error_naming([&] { (void)r.P_at(nan); }, "t_s is not finite");
-  expect_error_naming([&] { (void)r.K_at(0.0, MatrixXd::Ones(3, 1)); }, "B(t) is 3 x 1");
-  expect_error_naming([&] { (void)PeriodicRiccatiResult().P_at(0.0); }, "empty result");
-  expect_error_naming([&] { (void)PeriodicRiccatiResult().K_at(0.0); }, "empty result");
+  test::expect_error([&] { (void)r.P_at(nan); }, "t_s is not finite");
+  test::expect_error([&] { (void)r.K_at(0.0, MatrixXd::Ones(3, 1)); }, "B(t) is 3 x 1");
+  test::expect_error([&] { (void)PeriodicRiccatiResult().P_at(0.0); }, "empty result");
+  test::expect_error([&] { (void)PeriodicRiccatiResult().K_at(0.0); }, "empty result");
 }
 
 // No periodic stabilising solution: the error says why.
@@ -469,20 +459,20 @@ TEST(PeriodicRiccatiBadInput, NotStabilisableOrNotDetectable) {
   // the unstable mode x1 (multiplier e^T) is not reached by B(t) = [0; b(t)]
   const Fn A = [](double) -> MatrixXd { return (Eigen::Matrix2d() << 0.5, 0.0, 0.0, -1.0).finished(); };
   const Fn B = [](double t) -> MatrixXd { return Eigen::Vector2d(0.0, 1.0 + 0.5 * std::sin(M_PI * t)); };
-  expect_error_naming([&] { (void)solve_periodic_riccati(A, B, I2, R, 0.0, T); },
-                      "(A, B) is not stabilisable");
-  expect_error_naming([&] { (void)solve_periodic_riccati(A, B, I2, R, 0.0, T); },
-                      "|mu| = 2.7182818");  // e^(0.5 T)
+  test::expect_error([&] { (void)solve_periodic_riccati(A, B, I2, R, 0.0, T); },
+                     "(A, B) is not stabilisable");
+  test::expect_error([&] { (void)solve_periodic_riccati(A, B, I2, R, 0.0, T); },
+                     "|mu| = 2.7182818");  // e^(0.5 T)
   // a mode reached only through a B(t) that vanishes on the whole period is as unreachable
   const Fn B0 = [](double) -> MatrixXd { return MatrixXd::Zero(2, 1); };
-  expect_error_naming([&] { (void)solve_periodic_riccati(A, B0, I2, R, 0.0, T); },
-                      "(A, B) is not stabilisable");
+  test::expect_error([&] { (void)solve_periodic_riccati(A, B0, I2, R, 0.0, T); },
+                     "(A, B) is not stabilisable");
   // a marginal mode (multiplier 1) that Q does not see: no stabilising solution
   const Fn A1 = [](double) -> MatrixXd { return (Eigen::Matrix2d() << 0.0, 0.0, 0.0, -1.0).finished(); };
   const Fn B1 = [](double t) -> MatrixXd { return Eigen::Vector2d(1.0 + 0.5 * std::sin(M_PI * t), 1.0); };
   const MatrixXd Q1 = Eigen::Vector2d(0.0, 1.0).asDiagonal();
-  expect_error_naming([&] { (void)solve_periodic_riccati(A1, B1, Q1, R, 0.0, T); },
-                      "(A, Q) is not detectable");
+  test::expect_error([&] { (void)solve_periodic_riccati(A1, B1, Q1, R, 0.0, T); },
+                     "(A, Q) is not detectable");
   // with the mode weighted the same problem is solved
   EXPECT_LT(solve_periodic_riccati(A1, B1, I2, R, 0.0, T).spectral_radius, 1.0);
 }

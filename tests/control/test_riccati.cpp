@@ -291,12 +291,9 @@ TEST(RiccatiAnalytic, UnweightedUnstableModeIsMirrored) {
 
 void expect_error(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, const MatrixXd& R,
                   const std::vector<std::string>& words) {
-  try {
-    (void)solve_care(A, B, Q, R);
-    ADD_FAILURE() << "no error; expected one mentioning '" << words.front() << "'";
-  } catch (const Error& e) {
-    const std::string msg = e.what();
-    for (const auto& w : words) EXPECT_NE(msg.find(w), std::string::npos) << "'" << w << "' not in: " << msg;
+  const std::string msg = test::expect_error([&] { (void)solve_care(A, B, Q, R); }, words.front());
+  for (std::size_t i = 1; i < words.size() && !msg.empty(); ++i) {
+    EXPECT_NE(msg.find(words[i]), std::string::npos) << "'" << words[i] << "' not in: " << msg;
   }
 }
 

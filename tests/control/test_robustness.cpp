@@ -20,6 +20,7 @@
 #include "magadcs/error.hpp"
 #include "magadcs/field/loaders.hpp"
 #include "magadcs/orbit/elements.hpp"
+#include "support.hpp"
 
 namespace magadcs::control {
 namespace {
@@ -167,12 +168,7 @@ TEST(Robustness, ConvergedLooksAtTheLastQuarter) {
 
 void expect_error(const RobustnessOptions& o, const std::string& field) {
   sim::Scenario sc = hokiesat({1.0, 1.4, 0.6}, 0.01);
-  try {
-    (void)capture_angle(sc, NoControl{}, o);
-    ADD_FAILURE() << "no error for " << field;
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
-  }
+  (void)test::expect_error([&] { (void)capture_angle(sc, NoControl{}, o); }, field);
 }
 
 TEST(Robustness, BadInputNamesTheField) {
@@ -218,12 +214,14 @@ TEST(Robustness, BadInputNamesTheField) {
   // A bad scenario: sim::simulate's own error comes out of the worker threads.
   sim::Scenario sc = hokiesat({1.0, 1.4, 0.6}, 0.01);
   sc.duration_s = -1.0;
-  EXPECT_THROW((void)capture_angle(sc, NoControl{}, {}), Error);
+  test::expect_error([&] { (void)capture_angle(sc, NoControl{}, {}); },
+                     "duration must be positive and finite");
   // converged
-  EXPECT_THROW((void)converged(sim::Result{}, 0.1), Error);
+  test::expect_error([&] { (void)converged(sim::Result{}, 0.1); }, "converged: the history is empty");
   sim::Result one;
   one.history.resize(1);
-  EXPECT_THROW((void)converged(one, 0.0), Error);
+  test::expect_error([&] { (void)converged(one, 0.0); },
+                     {"converged: threshold_rad 0", "must be positive and finite"});
 }
 
 }  // namespace

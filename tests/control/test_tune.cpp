@@ -8,6 +8,7 @@
 #include "magadcs/error.hpp"
 #include "magadcs/io/scenario.hpp"
 #include "magadcs/reproduce/thesis.hpp"
+#include "support.hpp"
 
 namespace magadcs::control {
 namespace {
@@ -91,48 +92,38 @@ TEST(Tune, MeetsRequirementsOrSaysWhichNot) {
 
 TEST(Tune, BadRequirementsAndControllers) {
   Requirements none;
-  EXPECT_THROW(validate(none), Error);
+  test::expect_error([&] { validate(none); }, "requirements: none given");
   Requirements half;
   half.settle_orbits = 2.0;
-  EXPECT_THROW(validate(half), Error);
+  test::expect_error([&] { validate(half); }, "settle needs a time (within_orbits or within_s) and to_deg");
   Requirements both;
   both.settle_orbits = 2.0;
   both.settle_s = 100.0;
   both.settle_angle_rad = 0.01;
-  try {
-    validate(both);
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("contradict"), std::string::npos) << e.what();
-  }
+  test::expect_error([&] { validate(both); }, "contradict");
   Requirements rho;
   rho.floquet_radius_max = 1.2;
-  EXPECT_THROW(validate(rho), Error);
+  test::expect_error([&] { validate(rho); }, "floquet_radius_max must be in (0, 1)");
   Requirements power;
   power.mean_power_W = 0.1;  // no coil constant
-  EXPECT_THROW(validate(power), Error);
+  test::expect_error([&] { validate(power); }, "mean_power.W_per_Am2_squared must be positive");
   const reproduce::ThesisCase& c = reproduce::thesis_case("6.3.2-lqr-gg");
   const sim::Scenario sc = reproduce::case_scenario(c, Conventions::physical, reproduce::RateReading::w_bo_degps);
   DesignSpec given = reproduce::case_spec(c, Conventions::physical);
   given.K = Mat36::Zero();
   Requirements ok;
   ok.floquet_radius_max = 0.5;
-  EXPECT_THROW((void)tune(sc, given, ok), Error);
+  test::expect_error([&] { (void)tune(sc, given, ok); },
+                     {"tune: the controller must be of type pd, lqr or periodic_lqr", "not given gains K"});
   DesignSpec none_ctl;
-  EXPECT_THROW((void)tune(sc, none_ctl, ok), Error);
+  test::expect_error([&] { (void)tune(sc, none_ctl, ok); },
+                     "tune: the controller must be of type pd, lqr or periodic_lqr");
 }
 
 // Requirements files: every key with its unit, errors naming file, line and key.
 void expect_file_error(const std::string& text, int line, const std::string& key, const std::string& cause) {
-  try {
-    (void)io::parse_requirements(text, "r.yaml");
-    ADD_FAILURE() << "no error for " << key;
-  } catch (const Error& e) {
-    const std::string m = e.what();
-    const std::string where = "r.yaml:" + std::to_string(line) + ": " + key;
-    EXPECT_NE(m.find(where), std::string::npos) << "want '" << where << "' in: " << m;
-    EXPECT_NE(m.find(cause), std::string::npos) << "want '" << cause << "' in: " << m;
-  }
+  const std::string where = "r.yaml:" + std::to_string(line) + ": " + key;
+  (void)test::expect_error([&] { (void)io::parse_requirements(text, "r.yaml"); }, {where, cause});
 }
 
 TEST(Requirements, FileLoadsAndRejectsBadInput) {
@@ -153,8 +144,10 @@ TEST(Requirements, FileLoadsAndRejectsBadInput) {
   expect_file_error("mean_power: {max_W: 0.5}\n", 1, "mean_power.W_per_Am2_squared", "required key is missing");
   expect_file_error("peak_moment_Am2: [0.1, -0.2, 0.3]\n", 1, "peak_moment_Am2", "positive");
   expect_file_error("{}\n", 1, "(top level)", "none given");
-  EXPECT_THROW((void)io::load_requirements("/nonexistent/r.yaml"), Error);
-  EXPECT_THROW((void)io::load_requirements("/tmp"), Error);
+  test::expect_error([&] { (void)io::load_requirements("/nonexistent/r.yaml"); },
+                     "/nonexistent/r.yaml: cannot open the requirements file");
+  test::expect_error([&] { (void)io::load_requirements("/tmp"); },
+                     "/tmp: is a folder, not a requirements file");
 }
 
 }  // namespace

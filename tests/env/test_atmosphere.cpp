@@ -13,21 +13,13 @@
 #include "magadcs/env/atmosphere.hpp"
 #include "magadcs/error.hpp"
 #include "magadcs/field/geodesy.hpp"
+#include "support.hpp"
 
 namespace magadcs::env {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 constexpr double kA = 6378137.0;  // WGS84 a
-
-void expect_error(const std::function<void()>& f, const std::string& needle) {
-  try {
-    f();
-    ADD_FAILURE() << "no Error thrown; expected one containing '" << needle << "'";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-  }
-}
 
 // ---- geodetic height
 
@@ -100,16 +92,16 @@ TEST(Atmosphere, ExponentialMidBand) {
 }
 
 TEST(Atmosphere, ExponentialOutOfRange) {
-  expect_error(
+  test::expect_error(
       [] { (void)exponential_density_kgpm3(-1.0); },
       "exponential atmosphere: height -0.001 km is below the model's floor 0 km (range 0 km to 1000 km)");
-  expect_error(
+  test::expect_error(
       [] { (void)exponential_density_kgpm3(1000.5e3); },
       "exponential atmosphere: height 1000.5 km is above the model's top 1000 km (range 0 km to 1000 km");
-  expect_error([] { (void)exponential_density_kgpm3(std::numeric_limits<double>::infinity()); },
-               "exponential atmosphere: height is not finite");
-  expect_error([] { (void)exponential_density_kgpm3(Eigen::Vector3d(std::nan(""), 0.0, 0.0)); },
-               "position r_m is not finite");
+  test::expect_error([] { (void)exponential_density_kgpm3(std::numeric_limits<double>::infinity()); },
+                     "exponential atmosphere: height is not finite");
+  test::expect_error([] { (void)exponential_density_kgpm3(Eigen::Vector3d(std::nan(""), 0.0, 0.0)); },
+                     "position r_m is not finite");
   EXPECT_EQ(exponential_density_kgpm3(1500e3, {AboveTop::clamp}), 3.019e-15);
   EXPECT_EQ(exponential_density_kgpm3(1500e3, {AboveTop::zero}), 0.0);
   EXPECT_EQ(exponential_density_kgpm3(1000e3), 3.019e-15);  // the top itself is in range
@@ -228,12 +220,14 @@ TEST(Atmosphere, HarrisPriesterDiurnalBulge) {
 
 TEST(Atmosphere, HarrisPriesterOutOfRange) {
   const HarrisPriester hp;
-  expect_error([&] { (void)hp.density_kgpm3(99.5e3, 0.0); },
-               "Harris-Priester: height 99.5 km is below the model's floor 100 km (range 100 km to 1000 km)");
-  expect_error([&] { (void)hp.density_kgpm3(on_equator(0.0, 95e3), kSunDir); }, "height 95");
-  expect_error([&] { (void)hp.density_kgpm3(1200e3, 0.0); },
-               "Harris-Priester: height 1200 km is above the model's top 1000 km (range 100 km to 1000 km; "
-               "above_top = clamp or zero accepts it)");
+  test::expect_error(
+      [&] { (void)hp.density_kgpm3(99.5e3, 0.0); },
+      "Harris-Priester: height 99.5 km is below the model's floor 100 km (range 100 km to 1000 km)");
+  test::expect_error([&] { (void)hp.density_kgpm3(on_equator(0.0, 95e3), kSunDir); }, "height 95");
+  test::expect_error(
+      [&] { (void)hp.density_kgpm3(1200e3, 0.0); },
+      "Harris-Priester: height 1200 km is above the model's top 1000 km (range 100 km to 1000 km; "
+      "above_top = clamp or zero accepts it)");
   const HarrisPriester clamp({2.0, 30 * kDeg, AboveTop::clamp});
   const HarrisPriester zero({2.0, 30 * kDeg, AboveTop::zero});
   EXPECT_EQ(clamp.density_kgpm3(1200e3, 0.3), clamp.density_kgpm3(1000e3, 0.3));
@@ -241,14 +235,14 @@ TEST(Atmosphere, HarrisPriesterOutOfRange) {
   EXPECT_EQ(zero.density_kgpm3(1200e3, 0.3), 0.0);
   EXPECT_GT(zero.density_kgpm3(999e3, 0.3), 0.0);
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  expect_error([&] { (void)hp.density_kgpm3(Eigen::Vector3d(nan, 7e6, 0.0), kSunDir); },
-               "Harris-Priester: position r_eci_m is not finite");
-  expect_error([&] { (void)hp.density_kgpm3(on_equator(0.0, 400e3), Eigen::Vector3d(0, nan, 0)); },
-               "sun_dir_eci is not finite");
-  expect_error([&] { (void)hp.density_kgpm3(on_equator(0.0, 400e3), Eigen::Vector3d::Zero()); },
-               "sun_dir_eci is zero");
-  expect_error([&] { (void)hp.density_kgpm3(nan, 0.0); }, "Harris-Priester: height is not finite");
-  expect_error([] { HarrisPriester({0.5}); }, "cos_exponent = 0.5 must be in 1..12");
+  test::expect_error([&] { (void)hp.density_kgpm3(Eigen::Vector3d(nan, 7e6, 0.0), kSunDir); },
+                     "Harris-Priester: position r_eci_m is not finite");
+  test::expect_error([&] { (void)hp.density_kgpm3(on_equator(0.0, 400e3), Eigen::Vector3d(0, nan, 0)); },
+                     "sun_dir_eci is not finite");
+  test::expect_error([&] { (void)hp.density_kgpm3(on_equator(0.0, 400e3), Eigen::Vector3d::Zero()); },
+                     "sun_dir_eci is zero");
+  test::expect_error([&] { (void)hp.density_kgpm3(nan, 0.0); }, "Harris-Priester: height is not finite");
+  test::expect_error([] { HarrisPriester({0.5}); }, "cos_exponent = 0.5 must be in 1..12");
 }
 
 // ---- solar-flux tables (Hatten & Russell's cubic fits)
@@ -325,9 +319,9 @@ TEST(Atmosphere, HarrisPriesterSolarFluxTables) {
                        HarrisPriester::for_solar_flux(65.0).density_kgpm3(400e3, 1.0);
   std::printf("    400 km apex density, F10.7 275 / 65: %.2f\n", ratio);
   EXPECT_GT(ratio, 5.0);
-  expect_error([] { (void)HarrisPriester::for_solar_flux(60.0); },
-               "Harris-Priester: F10.7 = 60 sfu is outside the fits' range 65 to 275 sfu");
-  expect_error([] { (void)HarrisPriester::for_solar_flux(std::nan("")); }, "outside the fits' range");
+  test::expect_error([] { (void)HarrisPriester::for_solar_flux(60.0); },
+                     "Harris-Priester: F10.7 = 60 sfu is outside the fits' range 65 to 275 sfu");
+  test::expect_error([] { (void)HarrisPriester::for_solar_flux(std::nan("")); }, "outside the fits' range");
   EXPECT_TRUE(std::isnan(mg.solar_flux_sfu()));
 }
 

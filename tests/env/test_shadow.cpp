@@ -13,6 +13,7 @@
 
 #include "magadcs/env/shadow.hpp"
 #include "magadcs/error.hpp"
+#include "support.hpp"
 
 namespace magadcs::env {
 namespace {
@@ -21,15 +22,6 @@ constexpr double kAU = 149597870700.0;
 constexpr double kRE = 6378137.0;
 constexpr double kRS = 696000e3;
 constexpr double kMu = 3.986004418e14;
-
-void expect_error(const std::function<void()>& f, const std::string& needle) {
-  try {
-    f();
-    ADD_FAILURE() << "no Error thrown; expected one containing '" << needle << "'";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-  }
-}
 
 const Eigen::Vector3d kSun(kAU, 0.0, 0.0);
 
@@ -210,16 +202,16 @@ TEST(Shadow, PenumbraDurationAt400km) {
 
 TEST(Shadow, BadInput) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  expect_error([] { (void)shadow_fraction_conical(Eigen::Vector3d(1e6, 0.0, 0.0), kSun); },
-               "|r_sat_m| = 1000000 m is inside the Earth (radius 6378137 m)");
-  expect_error([&] { (void)shadow_fraction_conical(Eigen::Vector3d(nan, 7e6, 0.0), kSun); },
-               "r_sat_m is not finite");
-  expect_error(
+  test::expect_error([] { (void)shadow_fraction_conical(Eigen::Vector3d(1e6, 0.0, 0.0), kSun); },
+                     "|r_sat_m| = 1000000 m is inside the Earth (radius 6378137 m)");
+  test::expect_error([&] { (void)shadow_fraction_conical(Eigen::Vector3d(nan, 7e6, 0.0), kSun); },
+                     "r_sat_m is not finite");
+  test::expect_error(
       [&] { (void)shadow_fraction_conical(Eigen::Vector3d(7e6, 0.0, 0.0), Eigen::Vector3d(nan, 0, 0)); },
       "r_sun_m is not finite");
-  expect_error([] { (void)shadow_fraction_cylindrical(Eigen::Vector3d(0.0, 0.0, 6e6), kSun); },
-               "inside the Earth");
-  expect_error(
+  test::expect_error([] { (void)shadow_fraction_cylindrical(Eigen::Vector3d(0.0, 0.0, 6e6), kSun); },
+                     "inside the Earth");
+  test::expect_error(
       [] { (void)shadow_fraction_cylindrical(Eigen::Vector3d(7e6, 0.0, 0.0), Eigen::Vector3d::Zero()); },
       "r_sun_m is too close");
 }

@@ -15,6 +15,7 @@
 #include "magadcs/env/sun.hpp"
 #include "magadcs/error.hpp"
 #include "magadcs/time/epoch.hpp"
+#include "support.hpp"
 
 namespace magadcs::env {
 namespace {
@@ -24,16 +25,6 @@ constexpr double kArcsec = kDeg / 3600.0;
 
 double angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::atan2(a.cross(b).norm(), a.dot(b)) / kDeg;
-}
-
-// EXPECT_THROW plus a check that what() contains `needle`.
-void expect_error(const std::function<void()>& f, const std::string& needle) {
-  try {
-    f();
-    ADD_FAILURE() << "no Error thrown; expected one containing '" << needle << "'";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-  }
 }
 
 // The Astronomical Almanac's low-precision formula for the Sun ("Low precision formulas for the
@@ -202,12 +193,13 @@ TEST(Sun, TrackInterpolationAgainstDirect) {
 TEST(Sun, TrackRejectsBadArguments) {
   const Epoch e0 = Epoch::from_utc(2026, 3, 1);
   const SunTrack track(e0, 3600.0, 600.0);
-  expect_error([&] { (void)track.r_eci_m(3601.0); }, "t_s = 3601 s is outside the track's span 0..3600 s");
-  expect_error([&] { (void)track.r_eci_m(-1.0); }, "outside the track's span");
-  expect_error([&] { (void)track.r_eci_m(std::nan("")); }, "outside the track's span");
-  expect_error([&] { SunTrack(e0, 3600.0, 0.0); }, "step_s = 0 must be in (0, 86400] s");
-  expect_error([&] { SunTrack(e0, 3600.0, 1e5); }, "step_s = 100000");
-  expect_error([&] { SunTrack(e0, -1.0); }, "duration_s = -1 must be finite and >= 0");
+  test::expect_error([&] { (void)track.r_eci_m(3601.0); },
+                     "t_s = 3601 s is outside the track's span 0..3600 s");
+  test::expect_error([&] { (void)track.r_eci_m(-1.0); }, "outside the track's span");
+  test::expect_error([&] { (void)track.r_eci_m(std::nan("")); }, "outside the track's span");
+  test::expect_error([&] { SunTrack(e0, 3600.0, 0.0); }, "step_s = 0 must be in (0, 86400] s");
+  test::expect_error([&] { SunTrack(e0, 3600.0, 1e5); }, "step_s = 100000");
+  test::expect_error([&] { SunTrack(e0, -1.0); }, "duration_s = -1 must be finite and >= 0");
   // a zero-length track has two nodes and answers at t = 0
   const SunTrack zero(e0, 0.0);
   EXPECT_LT((zero.r_eci_m(0.0) - sun_position_eci_m(e0)).norm(), 1e-3);

@@ -12,20 +12,12 @@
 
 #include "magadcs/env/surface.hpp"
 #include "magadcs/error.hpp"
+#include "support.hpp"
 
 namespace magadcs::env {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
-
-void expect_error(const std::function<void()>& f, const std::string& needle) {
-  try {
-    f();
-    ADD_FAILURE() << "no Error thrown; expected one containing '" << needle << "'";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-  }
-}
 
 // |a - b| <= tol * scale, componentwise, printed on failure.
 void expect_vec_near(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double tol,
@@ -203,29 +195,29 @@ TEST(Plate, ValidationNamesPlateAndField) {
     return p;
   };
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  expect_error([&] { validate_plates(with(2, [](Plate& p) { p.area_m2 = 0.0; })); },
-               "plate 2: area_m2 = 0 must be finite and > 0");
-  expect_error([&] { validate_plates(with(0, [](Plate& p) { p.area_m2 = -1.0; })); },
-               "plate 0: area_m2 = -1");
-  expect_error([&] { validate_plates(with(1, [&](Plate& p) { p.area_m2 = nan; })); },
-               "plate 1: area_m2 = nan");
-  expect_error(
+  test::expect_error([&] { validate_plates(with(2, [](Plate& p) { p.area_m2 = 0.0; })); },
+                     "plate 2: area_m2 = 0 must be finite and > 0");
+  test::expect_error([&] { validate_plates(with(0, [](Plate& p) { p.area_m2 = -1.0; })); },
+                     "plate 0: area_m2 = -1");
+  test::expect_error([&] { validate_plates(with(1, [&](Plate& p) { p.area_m2 = nan; })); },
+                     "plate 1: area_m2 = nan");
+  test::expect_error(
       [&] { validate_plates(with(3, [](Plate& p) { p.normal_body = Eigen::Vector3d(1.0, 1.0, 0.0); })); },
       "plate 3: normal_body is not a unit vector (|n| = 1.41421356237309");
-  expect_error([&] { validate_plates(with(4, [](Plate& p) { p.normal_body *= 1.0 + 2e-9; })); },
-               "plate 4: normal_body is not a unit vector");
+  test::expect_error([&] { validate_plates(with(4, [](Plate& p) { p.normal_body *= 1.0 + 2e-9; })); },
+                     "plate 4: normal_body is not a unit vector");
   EXPECT_NO_THROW(validate_plates(with(4, [](Plate& p) { p.normal_body *= 1.0 + 5e-10; })));
-  expect_error([&] { validate_plates(with(5, [&](Plate& p) { p.normal_body.x() = nan; })); },
-               "plate 5: normal_body is not finite");
-  expect_error([&] { validate_plates(with(1, [&](Plate& p) { p.cp_body_m.z() = nan; })); },
-               "plate 1: cp_body_m is not finite");
-  expect_error([&] { validate_plates(with(0, [](Plate& p) { p.cd = -0.1; })); },
-               "plate 0: cd = -0.1 must be finite and >= 0");
-  expect_error([&] { validate_plates(with(1, [](Plate& p) { p.specular = 1.5; })); },
-               "plate 1: specular = 1.5 is outside [0, 1]");
-  expect_error([&] { validate_plates(with(2, [](Plate& p) { p.diffuse = -0.1; })); },
-               "plate 2: diffuse = -0.1 is outside [0, 1]");
-  expect_error(
+  test::expect_error([&] { validate_plates(with(5, [&](Plate& p) { p.normal_body.x() = nan; })); },
+                     "plate 5: normal_body is not finite");
+  test::expect_error([&] { validate_plates(with(1, [&](Plate& p) { p.cp_body_m.z() = nan; })); },
+                     "plate 1: cp_body_m is not finite");
+  test::expect_error([&] { validate_plates(with(0, [](Plate& p) { p.cd = -0.1; })); },
+                     "plate 0: cd = -0.1 must be finite and >= 0");
+  test::expect_error([&] { validate_plates(with(1, [](Plate& p) { p.specular = 1.5; })); },
+                     "plate 1: specular = 1.5 is outside [0, 1]");
+  test::expect_error([&] { validate_plates(with(2, [](Plate& p) { p.diffuse = -0.1; })); },
+                     "plate 2: diffuse = -0.1 is outside [0, 1]");
+  test::expect_error(
       [&] {
         validate_plates(with(3, [](Plate& p) {
           p.specular = 0.7;
@@ -237,9 +229,9 @@ TEST(Plate, ValidationNamesPlateAndField) {
     p.specular = 0.3;
     p.diffuse = 0.7;
   })));
-  expect_error([] { (void)box_plates(0.1, 0.0, 0.1); }, "box_plates: ly_m = 0 must be finite and > 0");
-  expect_error([] { (void)box_plates(0.1, 0.1, 0.1, Eigen::Vector3d::Zero(), 2.2, 0.6, 0.6); },
-               "plate 0: specular + diffuse = 1.2 is above 1");
+  test::expect_error([] { (void)box_plates(0.1, 0.0, 0.1); }, "box_plates: ly_m = 0 must be finite and > 0");
+  test::expect_error([] { (void)box_plates(0.1, 0.1, 0.1, Eigen::Vector3d::Zero(), 2.2, 0.6, 0.6); },
+                     "plate 0: specular + diffuse = 1.2 is above 1");
 }
 
 // box_plates' layout: areas, outward normals, and centres of pressure at the face centres less

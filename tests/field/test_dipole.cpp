@@ -7,6 +7,7 @@
 #include "magadcs/field/accuracy.hpp"
 #include "magadcs/field/dipole.hpp"
 #include "magadcs/field/loaders.hpp"
+#include "support.hpp"
 
 namespace magadcs::field {
 namespace {
@@ -75,9 +76,14 @@ TEST(Dipole, AxialDipole) {
   EXPECT_NEAR(b.z(), 29615e-9, 1e-15);
   EXPECT_NEAR(b.x(), 0.0, 1e-20);
   EXPECT_NEAR(d.parameters().coelevation_rad, M_PI, 1e-15);
-  EXPECT_THROW((void)d.ecef({1e6, 0.0, 0.0}), Error);
-  EXPECT_THROW((void)d.ecef({NAN, 0.0, 0.0}), Error);
-  EXPECT_THROW(DipoleField::tilted(CoefficientSet::zeros(1)), Error);
+  test::expect_error(
+      [&] {
+        (void)d.ecef({1e6, 0.0, 0.0});
+      },
+      {"dipole field: radius", "inside the Earth's core"});
+  test::expect_error([&] { (void)d.ecef({NAN, 0.0, 0.0}); }, "dipole field: position is not finite");
+  test::expect_error([&] { DipoleField::tilted(CoefficientSet::zeros(1)); },
+                     "dipole coefficients g10, g11, h11 are all zero");
 }
 
 }  // namespace
@@ -120,7 +126,7 @@ TEST(Truncation, ThesisAccuracyClaims) {
     EXPECT_LT(e, last) << k;
     last = e;
   }
-  EXPECT_THROW(shell_error(trunc(1), ref, 7e6, 0), Error);
+  test::expect_error([&] { shell_error(trunc(1), ref, 7e6, 0); }, "shell_error: points must be >= 1");
 }
 
 }  // namespace

@@ -20,15 +20,9 @@ std::string write_temp(const std::string& name, const std::string& text) {
 // Expects read_model_file to throw an Error whose message holds `file:line` and `cause`.
 void expect_error(const std::string& name, const std::string& text, int line, const std::string& cause) {
   const std::string path = write_temp(name, text);
-  try {
-    (void)read_model_file(path);
-    ADD_FAILURE() << name << ": no error";
-  } catch (const Error& e) {
-    const std::string msg = e.what();
-    const std::string where = line > 0 ? path + ":" + std::to_string(line) + ":" : path + ":";
-    EXPECT_NE(msg.find(where), std::string::npos) << name << ": message lacks '" << where << "': " << msg;
-    EXPECT_NE(msg.find(cause), std::string::npos) << name << ": message lacks '" << cause << "': " << msg;
-  }
+  const std::string where = line > 0 ? path + ":" + std::to_string(line) + ":" : path + ":";
+  SCOPED_TRACE(name);
+  (void)test::expect_error([&] { (void)read_model_file(path); }, {where, cause});
 }
 
 const std::string kIgrfHead =
@@ -138,21 +132,17 @@ TEST(Cof, RoundTripOfTheBuiltinWmm) {
 }
 
 TEST(Files, UnreadableFileIsAnError) {
-  EXPECT_THROW((void)read_model_file("/nonexistent/igrf.txt"), Error);
-  EXPECT_THROW((void)load_model("/nonexistent/igrf.txt"), Error);
+  test::expect_error([&] { (void)read_model_file("/nonexistent/igrf.txt"); },
+                     "/nonexistent/igrf.txt: cannot open the coefficient file");
+  test::expect_error([&] { (void)load_model("/nonexistent/igrf.txt"); },
+                     "/nonexistent/igrf.txt: cannot open the coefficient file");
 }
 
 // A folder given as the model was "the file holds no coefficients" (a path) or an unknown
 // built-in name (no '/' or '.'): it is called a folder.
 TEST(Files, FolderIsNotACoefficientFile) {
   for (const std::string& dir : {testing::TempDir(), test::source_path("data")}) {
-    try {
-      (void)load_model(dir);
-      ADD_FAILURE() << dir << ": no error";
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find(dir + ": is a folder, not a coefficient file"), std::string::npos)
-          << e.what();
-    }
+    test::expect_error([&] { (void)load_model(dir); }, dir + ": is a folder, not a coefficient file");
   }
 }
 

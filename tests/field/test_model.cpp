@@ -171,15 +171,11 @@ TEST(FieldModel, BatchEqualsSinglePoints) {
     EXPECT_LT((B[i] - one).norm(), 1e-12 * one.norm()) << i;
   }
   std::vector<Eigen::Vector3d> small(3);
-  EXPECT_THROW(m.ecef_batch(2027.25, pts, small, opt), Error);
+  test::expect_error([&] { m.ecef_batch(2027.25, pts, small, opt); },
+                     "ecef_batch: 41 positions but room for 3 results");
   std::vector<Eigen::Vector3d> bad = {pts[0], {1e6, 0.0, 0.0}};
   std::vector<Eigen::Vector3d> out(2, Eigen::Vector3d::Constant(42.0));
-  try {
-    m.ecef_batch(2027.25, bad, out, opt);
-    ADD_FAILURE() << "no error for a point inside the core";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("point 1"), std::string::npos) << e.what();
-  }
+  test::expect_error([&] { m.ecef_batch(2027.25, bad, out, opt); }, "point 1");
   EXPECT_EQ(out[0], Eigen::Vector3d::Constant(42.0)) << "nothing is written when a point is invalid";
 }
 
@@ -203,44 +199,56 @@ TEST(FieldModel, TimeInterpolationAndSecularVariation) {
 TEST(FieldModel, OutsideTheSpanIsAnErrorUnlessExtrapolating) {
   const FieldModel m = builtin_model("thesis-b1");
   const Eigen::Vector3d r(5e6, 2e6, 4e6);
-  try {
-    (void)m.ecef(2010.0, r);
-    ADD_FAILURE() << "no error outside the span";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("1900.0000 to 2005.0000"), std::string::npos) << e.what();
-  }
-  EXPECT_THROW((void)m.ecef(1899.9, r), Error);
+  test::expect_error([&] { (void)m.ecef(2010.0, r); }, "1900.0000 to 2005.0000");
+  test::expect_error([&] { (void)m.ecef(1899.9, r); },
+                     "year 1899.9000 is outside its valid span 1900.0000 to 2005.0000");
   EXPECT_NO_THROW((void)m.ecef(2010.0, r, {0, true}));
   EXPECT_NEAR(m.coefficients_at(2010.0, {0, true}).g_nm(1, 0), -29615.0 + 10 * 14.6, 1e-9);
-  EXPECT_THROW((void)m.ecef(NAN, r), Error);
+  test::expect_error([&] { (void)m.ecef(NAN, r); }, "thesis-b1: time is not finite");
 }
 
 TEST(FieldModel, BadPositionsAreErrors) {
   const FieldModel m = builtin_model("wmm-2025");
-  EXPECT_THROW((void)m.ecef(2026.0, Eigen::Vector3d(NAN, 0, 7e6)), Error);
-  EXPECT_THROW((void)m.ecef(2026.0, Eigen::Vector3d(INFINITY, 0, 7e6)), Error);
-  EXPECT_THROW((void)m.geodetic(2026.0, {NAN, 0.0, 0.0}), Error);
-  EXPECT_THROW((void)m.geodetic(2026.0, {0.1, INFINITY, 0.0}), Error);
-  EXPECT_THROW((void)m.geodetic(2026.0, {2.0, 0.0, 0.0}), Error);  // latitude > 90 deg
-  EXPECT_THROW((void)m.spherical(2026.0, {7e6, -0.1, 0.0}), Error);
-  try {
-    (void)m.ecef(2026.0, Eigen::Vector3d(3000e3, 0, 0));
-    ADD_FAILURE() << "no error inside the core";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("core"), std::string::npos) << e.what();
-  }
+  test::expect_error([&] { (void)m.ecef(2026.0, Eigen::Vector3d(NAN, 0, 7e6)); },
+                     "wmm-2025: position is not finite");
+  test::expect_error([&] { (void)m.ecef(2026.0, Eigen::Vector3d(INFINITY, 0, 7e6)); },
+                     "wmm-2025: position is not finite");
+  test::expect_error([&] { (void)m.geodetic(2026.0, {NAN, 0.0, 0.0}); }, "geodetic position is not finite");
+  test::expect_error(
+      [&] {
+        (void)m.geodetic(2026.0, {0.1, INFINITY, 0.0});
+      },
+      "geodetic position is not finite");
+  test::expect_error(
+      [&] {
+        (void)m.geodetic(2026.0, {2.0, 0.0, 0.0});
+      },
+      {"geodetic latitude 114.59", "outside -90..90 deg"});  // latitude > 90 deg
+  test::expect_error(
+      [&] {
+        (void)m.spherical(2026.0, {7e6, -0.1, 0.0});
+      },
+      {"co-latitude -5.72", "outside 0..180 deg"});
+  test::expect_error([&] { (void)m.ecef(2026.0, Eigen::Vector3d(3000e3, 0, 0)); }, "core");
   // Inside the core even extrapolation is refused.
-  EXPECT_THROW((void)m.ecef(2026.0, Eigen::Vector3d(3000e3, 0, 0), {0, true}), Error);
+  test::expect_error(
+      [&] {
+        (void)m.ecef(2026.0, Eigen::Vector3d(3000e3, 0, 0), {0, true});
+      },
+      {"radius 3000.000 km", "inside the Earth's core"});
   // WMM's stated height range ends at 850 km.
-  try {
-    (void)m.geodetic(2026.0, {0.0, 0.0, 900e3});
-    ADD_FAILURE() << "no error beyond the model's height range";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("beyond the model's range"), std::string::npos) << e.what();
-  }
+  test::expect_error([&] { (void)m.geodetic(2026.0, {0.0, 0.0, 900e3}); }, "beyond the model's range");
   EXPECT_NO_THROW((void)m.geodetic(2026.0, {0.0, 0.0, 900e3}, {0, true}));
-  EXPECT_THROW((void)m.ecef(2026.0, Eigen::Vector3d(7e6, 0, 0), {13, false}), Error);  // degree > 12
-  EXPECT_THROW((void)m.ecef(2026.0, Eigen::Vector3d(7e6, 0, 0), {-1, false}), Error);
+  test::expect_error(
+      [&] {
+        (void)m.ecef(2026.0, Eigen::Vector3d(7e6, 0, 0), {13, false});
+      },
+      "degree 13 exceeds the degree 12 of model wmm-2025");  // degree > 12
+  test::expect_error(
+      [&] {
+        (void)m.ecef(2026.0, Eigen::Vector3d(7e6, 0, 0), {-1, false});
+      },
+      "degree -1 is negative");
 }
 
 // Truncation: degree-1 synthesis equals the closed-form tilted dipole (eq. 2.46), to 1e-12.
@@ -336,13 +344,14 @@ TEST(ThesisTable, TranscriptionMatchesOfficialTable) {
 TEST(Builtins, DefaultModelByDate) {
   EXPECT_EQ(default_model_name(1999.57), "thesis-b1");
   EXPECT_EQ(default_model_name(2026.0), "wmm-2025");
-  EXPECT_THROW(default_model_name(2015.0), Error);
+  test::expect_error([&] { default_model_name(2015.0); }, "no built-in field model covers 2015.000");
   const FieldModel w = builtin_model("wmm-2025");
   EXPECT_EQ(w.degree(), 12);
   EXPECT_NEAR(w.valid_from_year(), 2024.0 + 317.0 / 366.0, 1e-9);  // 2024-11-13
   EXPECT_NEAR(w.valid_to_year(), 2029.0 + 316.0 / 365.0, 1e-9);    // 2029-11-13
-  EXPECT_THROW(builtin_model("igrf-99"), Error);
-  EXPECT_THROW(load_model("no-such-model"), Error);
+  test::expect_error([&] { builtin_model("igrf-99"); },
+                     {"unknown field model 'igrf-99'", "built-in models are thesis-b1, wmm-2025"});
+  test::expect_error([&] { load_model("no-such-model"); }, "unknown field model 'no-such-model'");
 }
 
 }  // namespace

@@ -18,6 +18,7 @@
 #include "magadcs/orbit/earth_rotation.hpp"
 #include "magadcs/orbit/kepler.hpp"
 #include "magadcs/time/epoch.hpp"
+#include "support.hpp"
 
 namespace {
 
@@ -28,16 +29,6 @@ using magadcs::hardware::minimum_slew_time;
 
 constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = kPi / 180.0;
-
-template <class F>
-void expect_error_containing(F&& f, const std::string& needle) {
-  try {
-    f();
-    ADD_FAILURE() << "no magadcs::Error thrown (wanted one mentioning '" << needle << "')";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-  }
-}
 
 // ---------------------------------------------------------------------------------------------
 // Slew time
@@ -93,19 +84,19 @@ TEST(SlewTime, ScalingAndEq429) {
 
 TEST(SlewTime, Errors) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  expect_error_containing([] { (void)minimum_slew_time(-0.1, 1, 1, 1e-5); }, "angle_rad");
-  expect_error_containing([&] { (void)minimum_slew_time(nan, 1, 1, 1e-5); }, "angle_rad");
-  expect_error_containing([] { (void)minimum_slew_time(1, 0, 1, 1e-5); }, "inertia_kgm2");
-  expect_error_containing([] { (void)minimum_slew_time(1, 1, -1, 1e-5); }, "max_moment_Am2");
-  expect_error_containing([] { (void)minimum_slew_time(1, 1, 1, 0); }, "field_T");
-  expect_error_containing([] { (void)minimum_slew_time(1, 1, 1, std::numeric_limits<double>::infinity()); },
-                          "field_T");
+  magadcs::test::expect_error([] { (void)minimum_slew_time(-0.1, 1, 1, 1e-5); }, "angle_rad");
+  magadcs::test::expect_error([&] { (void)minimum_slew_time(nan, 1, 1, 1e-5); }, "angle_rad");
+  magadcs::test::expect_error([] { (void)minimum_slew_time(1, 0, 1, 1e-5); }, "inertia_kgm2");
+  magadcs::test::expect_error([] { (void)minimum_slew_time(1, 1, -1, 1e-5); }, "max_moment_Am2");
+  magadcs::test::expect_error([] { (void)minimum_slew_time(1, 1, 1, 0); }, "field_T");
+  magadcs::test::expect_error(
+      [] { (void)minimum_slew_time(1, 1, 1, std::numeric_limits<double>::infinity()); }, "field_T");
   // finite inputs whose results overflow or underflow: an error, not inf or nan as a result
-  expect_error_containing([] { (void)minimum_slew_time(1e308, 1e308, 1e-308, 1e-309); },
-                          "time inf s, peak rate");
-  expect_error_containing([] { (void)minimum_slew_time(0, 1e308, 1e-308, 1e-309); }, "give torque 0 N m");
-  expect_error_containing([] { (void)minimum_slew_time(1e-300, 1e-300, 1e308, 1e299); },
-                          "beyond the range of doubles");
+  magadcs::test::expect_error([] { (void)minimum_slew_time(1e308, 1e308, 1e-308, 1e-309); },
+                              "time inf s, peak rate");
+  magadcs::test::expect_error([] { (void)minimum_slew_time(0, 1e308, 1e-308, 1e-309); }, "give torque 0 N m");
+  magadcs::test::expect_error([] { (void)minimum_slew_time(1e-300, 1e-300, 1e308, 1e299); },
+                              "beyond the range of doubles");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -160,10 +151,10 @@ TEST(GgStability, DeBraDelpRegion) {
 }
 
 TEST(GgStability, Errors) {
-  expect_error_containing([] { (void)gravity_gradient_stability({0.0, 1, 1}); }, "I1 (roll)");
-  expect_error_containing([] { (void)gravity_gradient_stability({1, -1, 1}); }, "I2 (pitch)");
-  expect_error_containing([] { (void)gravity_gradient_stability({1, 1, std::nan("")}); }, "I3 (yaw)");
-  expect_error_containing([] { (void)gravity_gradient_stability({1, 1, 3}); }, "triangle inequality");
+  magadcs::test::expect_error([] { (void)gravity_gradient_stability({0.0, 1, 1}); }, "I1 (roll)");
+  magadcs::test::expect_error([] { (void)gravity_gradient_stability({1, -1, 1}); }, "I2 (pitch)");
+  magadcs::test::expect_error([] { (void)gravity_gradient_stability({1, 1, std::nan("")}); }, "I3 (yaw)");
+  magadcs::test::expect_error([] { (void)gravity_gradient_stability({1, 1, 3}); }, "triangle inequality");
 }
 
 // The Jacobian of the full nonlinear attitude motion in the orbital frame (the library's Euler
@@ -323,11 +314,11 @@ TEST(PitchField, TiltedDipoleMatchesTheClosedForm) {
 
 TEST(PitchField, Errors) {
   const auto dip = magadcs::field::DipoleField::from_parameters(kH0, kPi, 0.0, kRef);
-  expect_error_containing(
+  magadcs::test::expect_error(
       [&] { (void)magadcs::hardware::pitch_field_over_orbit(dip, kEpoch, circular(0.5, 0.0), 1); },
       "samples");
   // 2e9 samples ended in std::bad_alloc: the work is bounded
-  expect_error_containing(
+  magadcs::test::expect_error(
       [&] { (void)magadcs::hardware::pitch_field_over_orbit(dip, kEpoch, circular(0.5, 0.0), 2000000000); },
       "samples = 2000000000 is more than the limit of 1000000");
 }

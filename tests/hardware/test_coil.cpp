@@ -9,6 +9,7 @@
 
 #include "magadcs/error.hpp"
 #include "magadcs/hardware/coil.hpp"
+#include "support.hpp"
 
 namespace {
 
@@ -26,16 +27,6 @@ constexpr double kPi = std::numbers::pi;
 // 0.9 A m^2 at 0.25 W with 24-gauge wire.
 const CoilShape kHexagon = CoilShape::polygon(6, 5.69 * kInch_m);
 const CoilShape kRectangle = CoilShape::rectangle(7.0 * kInch_m, 9.0 * kInch_m);
-
-template <class F>
-void expect_error_containing(F&& f, const std::string& needle) {
-  try {
-    f();
-    ADD_FAILURE() << "no magadcs::Error thrown (wanted one mentioning '" << needle << "')";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-  }
-}
 
 TEST(CoilTableA2, HexagonalCoilTurnsAndMass) {
   const auto d = size_coil(0.9, 0.25, kHexagon, thesis_wire(24));
@@ -170,60 +161,62 @@ TEST(CoilErrors, NonPositiveOrNonFiniteRequirement) {
   const auto w = thesis_wire(24);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  expect_error_containing([&] { (void)size_coil(0.0, 0.25, kHexagon, w); }, "moment_Am2");
-  expect_error_containing([&] { (void)size_coil(-1.0, 0.25, kHexagon, w); }, "moment_Am2");
-  expect_error_containing([&] { (void)size_coil(nan, 0.25, kHexagon, w); }, "moment_Am2");
-  expect_error_containing([&] { (void)size_coil(0.9, 0.0, kHexagon, w); }, "power_W");
-  expect_error_containing([&] { (void)size_coil(0.9, -0.25, kHexagon, w); }, "power_W");
-  expect_error_containing([&] { (void)size_coil(0.9, inf, kHexagon, w); }, "power_W");
+  magadcs::test::expect_error([&] { (void)size_coil(0.0, 0.25, kHexagon, w); }, "moment_Am2");
+  magadcs::test::expect_error([&] { (void)size_coil(-1.0, 0.25, kHexagon, w); }, "moment_Am2");
+  magadcs::test::expect_error([&] { (void)size_coil(nan, 0.25, kHexagon, w); }, "moment_Am2");
+  magadcs::test::expect_error([&] { (void)size_coil(0.9, 0.0, kHexagon, w); }, "power_W");
+  magadcs::test::expect_error([&] { (void)size_coil(0.9, -0.25, kHexagon, w); }, "power_W");
+  magadcs::test::expect_error([&] { (void)size_coil(0.9, inf, kHexagon, w); }, "power_W");
   // finite but beyond what a coil's figures hold: an error, not inf in the result (magadcs coil
   // --power-W 1e308 printed inf with exit 0)
-  expect_error_containing([&] { (void)size_coil(0.9, 1e308, kHexagon, w); },
-                          "power_W = 1e+308 gives current inf A");
-  expect_error_containing([&] { (void)size_coil(0.9, 0.25, CoilShape::circle(1e300), w); },
-                          "area inf m^2 or perimeter 6.283185307e+300 m is beyond the range of doubles");
+  magadcs::test::expect_error([&] { (void)size_coil(0.9, 1e308, kHexagon, w); },
+                              "power_W = 1e+308 gives current inf A");
+  magadcs::test::expect_error([&] { (void)size_coil(0.9, 0.25, CoilShape::circle(1e300), w); },
+                              "area inf m^2 or perimeter 6.283185307e+300 m is beyond the range of doubles");
 }
 
 TEST(CoilErrors, UnknownGaugeAndTemperature) {
-  expect_error_containing([] { (void)thesis_wire(22); }, "gauge 22 is not in thesis Table A.1");
-  expect_error_containing([] { (void)awg_wire(57); }, "AWG gauge 57");
-  expect_error_containing([] { (void)awg_wire(-4); }, "AWG gauge -4");
-  expect_error_containing([] { (void)awg_wire(24, 100.0); }, "temperature_K");
-  expect_error_containing([] { (void)awg_wire(24, std::numeric_limits<double>::quiet_NaN()); },
-                          "temperature_K");
+  magadcs::test::expect_error([] { (void)thesis_wire(22); }, "gauge 22 is not in thesis Table A.1");
+  magadcs::test::expect_error([] { (void)awg_wire(57); }, "AWG gauge 57");
+  magadcs::test::expect_error([] { (void)awg_wire(-4); }, "AWG gauge -4");
+  magadcs::test::expect_error([] { (void)awg_wire(24, 100.0); }, "temperature_K");
+  magadcs::test::expect_error([] { (void)awg_wire(24, std::numeric_limits<double>::quiet_NaN()); },
+                              "temperature_K");
 }
 
 TEST(CoilErrors, BadShapes) {
   const auto w = thesis_wire(24);
-  expect_error_containing([&] { (void)size_coil(0.9, 0.25, CoilShape::polygon(2, 0.1), w); }, "sides");
-  expect_error_containing([&] { (void)size_coil(0.9, 0.25, CoilShape::polygon(6, 0.0), w); }, "radius_m");
-  expect_error_containing([&] { (void)size_coil(0.9, 0.25, CoilShape::rectangle(-0.1, 0.2), w); }, "width_m");
-  expect_error_containing([&] { (void)size_coil(0.9, 0.25, CoilShape::rectangle(0.1, 0.0), w); }, "height_m");
-  expect_error_containing(
+  magadcs::test::expect_error([&] { (void)size_coil(0.9, 0.25, CoilShape::polygon(2, 0.1), w); }, "sides");
+  magadcs::test::expect_error([&] { (void)size_coil(0.9, 0.25, CoilShape::polygon(6, 0.0), w); }, "radius_m");
+  magadcs::test::expect_error([&] { (void)size_coil(0.9, 0.25, CoilShape::rectangle(-0.1, 0.2), w); },
+                              "width_m");
+  magadcs::test::expect_error([&] { (void)size_coil(0.9, 0.25, CoilShape::rectangle(0.1, 0.0), w); },
+                              "height_m");
+  magadcs::test::expect_error(
       [&] { (void)size_coil(0.9, 0.25, CoilShape::circle(std::numeric_limits<double>::infinity()), w); },
       "radius_m");
-  expect_error_containing([&] { (void)size_coil(0.9, 0.25, CoilShape::circle(std::nan("")), w); },
-                          "radius_m");
+  magadcs::test::expect_error([&] { (void)size_coil(0.9, 0.25, CoilShape::circle(std::nan("")), w); },
+                              "radius_m");
 }
 
 TEST(CoilErrors, CoilTooSmallForTheWire) {
   const auto w18 = thesis_wire(18);  // 1.024 mm
   // A circle of radius 1 mm: narrower than the wire can turn in.
-  expect_error_containing([&] { (void)size_coil(0.9, 0.25, CoilShape::circle(1e-3), w18); },
-                          "too small for the wire");
+  magadcs::test::expect_error([&] { (void)size_coil(0.9, 0.25, CoilShape::circle(1e-3), w18); },
+                              "too small for the wire");
   // A 2 mm circle of 36-gauge wire for 0.9 A m^2: eq. A.6 asks for about 3.5e8 turns.
-  expect_error_containing([&] { (void)size_coil(0.9, 0.25, CoilShape::circle(2e-3), thesis_wire(36)); },
-                          "more than 1e7");
+  magadcs::test::expect_error([&] { (void)size_coil(0.9, 0.25, CoilShape::circle(2e-3), thesis_wire(36)); },
+                              "more than 1e7");
   // HokieSat's hexagon with a 3 mm winding space: 80 turns need 4.6 mm.
   CoilOptions opt;
   opt.max_winding_depth_m = 3e-3;
-  expect_error_containing([&] { (void)size_coil(0.9, 0.25, kHexagon, thesis_wire(24), opt); },
-                          "the turns do not fit");
+  magadcs::test::expect_error([&] { (void)size_coil(0.9, 0.25, kHexagon, thesis_wire(24), opt); },
+                              "the turns do not fit");
   opt.max_winding_depth_m = 5e-3;
   EXPECT_EQ(size_coil(0.9, 0.25, kHexagon, thesis_wire(24), opt).turns, 80);
   opt.max_winding_depth_m = -1.0;
-  expect_error_containing([&] { (void)size_coil(0.9, 0.25, kHexagon, thesis_wire(24), opt); },
-                          "max_winding_depth_m");
+  magadcs::test::expect_error([&] { (void)size_coil(0.9, 0.25, kHexagon, thesis_wire(24), opt); },
+                              "max_winding_depth_m");
 }
 
 }  // namespace

@@ -81,12 +81,7 @@ TEST(Scenario, UnknownKeysWrongTypesMissingKeys) {
   expect_scenario_error(edit("  model: thesis-b1", "  model: thesis-b1\n  degree: 11"), 9, "field.degree",
                "exceeds the degree 10");
   expect_scenario_error(edit("duration_s: 100", "duration_s: 100\nduration_orbits: 2"), 1, "duration_s", "either");
-  try {
-    (void)parse_scenario("a: [1, 2", "s.yaml");
-    ADD_FAILURE() << "no error for broken YAML";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("s.yaml:1: not valid YAML"), std::string::npos) << e.what();
-  }
+  test::expect_error([&] { (void)parse_scenario("a: [1, 2", "s.yaml"); }, "s.yaml:1: not valid YAML");
 }
 
 // The LQR section: weights of the wrong size or not (semi-)definite, gains of the wrong shape,
@@ -121,12 +116,8 @@ TEST(Scenario, LqrControllerErrors) {
                "less than 1e-15: the Riccati solver cannot tell it from zero; raise Q or lower R");
   EXPECT_NO_THROW((void)parse_scenario(
       lqr("  Q: [1.0e-3, 1.0e-3, 1.0e-3, 1, 1, 1]\n  R: [1.0e-6, 1.0e-6, 1.0e-6]\n"), "s.yaml"));
-  try {
-    (void)parse_scenario(lqr("  Q: [0, 0, 0, 0, 0, 0]\n"), "s.yaml");
-    ADD_FAILURE() << "no error for an undetectable design";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("s.yaml:13: controller:"), std::string::npos) << e.what();
-  }
+  test::expect_error([&] { (void)parse_scenario(lqr("  Q: [0, 0, 0, 0, 0, 0]\n"), "s.yaml"); },
+                     "s.yaml:13: controller:");
 }
 
 // The physical checks of the API, reached through the file, each naming its key.
@@ -188,16 +179,14 @@ TEST(Scenario, PeriodicLqr) {
   expect_scenario_error(k, 14, "controller.K", "no given K");
 }
 
-TEST(Scenario, MissingFileIsAnError) { EXPECT_THROW((void)load_scenario("/nonexistent/s.yaml"), Error); }
+TEST(Scenario, MissingFileIsAnError) {
+  test::expect_error([&] { (void)load_scenario("/nonexistent/s.yaml"); },
+                     "/nonexistent/s.yaml: cannot open the scenario file");
+}
 
 TEST(Scenario, FolderIsNotAScenarioFile) {
-  try {
-    (void)load_scenario(test::source_path("examples"));
-    ADD_FAILURE() << "no error for a folder";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("examples: is a folder, not a scenario file"), std::string::npos)
-        << e.what();
-  }
+  test::expect_error([&] { (void)load_scenario(test::source_path("examples")); },
+                     "examples: is a folder, not a scenario file");
 }
 
 // yaml-cpp keeps a repeated key and answers with the first: the second value, valid or not,
@@ -219,15 +208,9 @@ TEST(Scenario, DuplicateAndNonScalarKeys) {
   EXPECT_NO_THROW((void)parse_scenario(edit("  Kp: [1.0e-4, 1.0e-4, 1.0e-4]\n  Kd: [5.0e-3, 5.0e-3, 5.0e-3]",
                                             "  Kp: &g [1.0e-4, 1.0e-4, 1.0e-4]\n  Kd: *g"),
                                        "s.yaml"));
-  try {
-    (void)parse_requirements("floquet_radius_max: 0.5\nfloquet_radius_max: 2\n", "r.yaml");
-    ADD_FAILURE() << "no error for a repeated requirement";
-  } catch (const Error& e) {
-    EXPECT_NE(
-        std::string(e.what()).find("r.yaml:2: floquet_radius_max: given twice, on line 1 and on line 2"),
-        std::string::npos)
-        << e.what();
-  }
+  test::expect_error(
+      [&] { (void)parse_requirements("floquet_radius_max: 0.5\nfloquet_radius_max: 2\n", "r.yaml"); },
+      "r.yaml:2: floquet_radius_max: given twice, on line 1 and on line 2");
 }
 
 // The name names the run's files and folders (the report's case folder) and goes into JSON:
@@ -252,13 +235,9 @@ TEST(Scenario, NamesAreCheckedUpFront) {
   expect_scenario_error(edit("name: t", "name: \"\""), 1, "name", "is empty");
   EXPECT_NO_THROW((void)parse_scenario(edit("name: t", "name: " + std::string(100, 'x')), "s.yaml"));
   EXPECT_NO_THROW((void)parse_scenario(edit("name: t", "name: \"\xC3\x98rsted it's $(x)\""), "s.yaml"));
-  try {
-    check_scenario_name("\xED\xA0\x80");  // a UTF-16 surrogate, not a character
-    ADD_FAILURE() << "no error for a surrogate";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("name: is not valid UTF-8, 0xA0 at byte 2"), std::string::npos)
-        << e.what();
-  }
+  // a UTF-16 surrogate, not a character
+  test::expect_error([&] { check_scenario_name("\xED\xA0\x80"); },
+                     "name: is not valid UTF-8, 0xA0 at byte 2");
 }
 
 // write_results through the API: a name the JSON writer cannot take (invalid UTF-8 failed in it
@@ -275,23 +254,13 @@ TEST(Results, RefusedBeforeAnythingIsWritten) {
   ls.scenario.name =
       "a\xff"
       "b";
-  try {
-    write_results(dir.string(), ls.scenario, r, "pd");
-    ADD_FAILURE() << "no error for an invalid name";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("name: is not valid UTF-8, 0xFF at byte 2"), std::string::npos)
-        << e.what();
-  }
+  test::expect_error([&] { write_results(dir.string(), ls.scenario, r, "pd"); },
+                     "name: is not valid UTF-8, 0xFF at byte 2");
   EXPECT_FALSE(std::filesystem::exists(dir));
   ls.scenario.name = "t";
   std::ofstream(dir.string()) << "a file";
-  try {
-    write_results(dir.string(), ls.scenario, r, "pd");
-    ADD_FAILURE() << "no error for a file as the folder";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("results_refused: exists and is not a folder"), std::string::npos)
-        << e.what();
-  }
+  test::expect_error([&] { write_results(dir.string(), ls.scenario, r, "pd"); },
+                     "results_refused: exists and is not a folder");
   std::filesystem::remove(dir);
   write_results(dir.string(), ls.scenario, r, "pd");
   EXPECT_TRUE(std::filesystem::exists(dir / "history.csv"));

@@ -11,6 +11,7 @@
 
 #include "magadcs/error.hpp"
 #include "magadcs/orbit/elements.hpp"
+#include "support.hpp"
 
 namespace magadcs::orbit {
 namespace {
@@ -238,95 +239,86 @@ TEST(OrbitElements, InvariantsOfTheState) {
 
 // ---- bad input: each throws Error whose message names the field ----
 
-void expect_error_naming(const auto& f, const std::string& needle) {
-  try {
-    f();
-    ADD_FAILURE() << "no Error thrown; expected one naming '" << needle << "'";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-  }
-}
-
 const Elements kGood{kLeo, 0.01, 1.0, 2.0, 3.0, 4.0};
 
 TEST(OrbitBadInput, EccentricityOneOrMore) {
   for (double e : {1.0, 1.5}) {
     Elements el = kGood;
     el.e = e;
-    expect_error_naming([&] { validate(el); }, "e = ");
-    expect_error_naming([&] { (void)to_state(el); }, "0 <= e < 1");
+    test::expect_error([&] { validate(el); }, "e = ");
+    test::expect_error([&] { (void)to_state(el); }, "0 <= e < 1");
   }
 }
 
 TEST(OrbitBadInput, NegativeEccentricity) {
   Elements el = kGood;
   el.e = -0.01;
-  expect_error_naming([&] { validate(el); }, "e = -0.01");
-  expect_error_naming([&] { (void)to_state(el); }, "e = -0.01");
+  test::expect_error([&] { validate(el); }, "e = -0.01");
+  test::expect_error([&] { (void)to_state(el); }, "e = -0.01");
 }
 
 TEST(OrbitBadInput, PerigeeInsideTheEarth) {
   Elements el = kGood;
   el.a_m = 6000e3;  // a below the Earth's radius
-  expect_error_naming([&] { validate(el); }, "perigee radius a_m (1 - e)");
+  test::expect_error([&] { validate(el); }, "perigee radius a_m (1 - e)");
   el.a_m = 7000e3;
   el.e = 0.2;  // a above, perigee 5600 km below
-  expect_error_naming([&] { validate(el); }, "below the Earth's equatorial radius");
+  test::expect_error([&] { validate(el); }, "below the Earth's equatorial radius");
   el.a_m = -7000e3;
   el.e = 0.1;
-  expect_error_naming([&] { validate(el); }, "a_m = -7000000");
+  test::expect_error([&] { validate(el); }, "a_m = -7000000");
 }
 
 TEST(OrbitBadInput, NanElement) {
   Elements el = kGood;
   el.i_rad = kNaN;
-  expect_error_naming([&] { validate(el); }, "i_rad");
+  test::expect_error([&] { validate(el); }, "i_rad");
   el = kGood;
   el.a_m = kNaN;
-  expect_error_naming([&] { (void)to_state(el); }, "a_m");
+  test::expect_error([&] { (void)to_state(el); }, "a_m");
 }
 
 TEST(OrbitBadInput, InfiniteElement) {
   Elements el = kGood;
   el.nu_rad = kInf;
-  expect_error_naming([&] { validate(el); }, "nu_rad = inf");
+  test::expect_error([&] { validate(el); }, "nu_rad = inf");
   el = kGood;
   el.raan_rad = -kInf;
-  expect_error_naming([&] { (void)to_state(el); }, "raan_rad");
+  test::expect_error([&] { (void)to_state(el); }, "raan_rad");
 }
 
 TEST(OrbitBadInput, NanState) {
   State s = to_state(kGood);
   s.r_eci_m.y() = kNaN;
-  expect_error_naming([&] { (void)to_elements(s); }, "r_eci_m");
+  test::expect_error([&] { (void)to_elements(s); }, "r_eci_m");
   s = to_state(kGood);
   s.v_eci_mps.z() = kNaN;
-  expect_error_naming([&] { validate(s); }, "v_eci_mps");
+  test::expect_error([&] { validate(s); }, "v_eci_mps");
 }
 
 TEST(OrbitBadInput, InfiniteState) {
   State s = to_state(kGood);
   s.v_eci_mps.x() = kInf;
-  expect_error_naming([&] { (void)to_elements(s); }, "v_eci_mps");
+  test::expect_error([&] { (void)to_elements(s); }, "v_eci_mps");
   s = to_state(kGood);
   s.r_eci_m.x() = -kInf;
-  expect_error_naming([&] { validate(s); }, "r_eci_m");
+  test::expect_error([&] { validate(s); }, "r_eci_m");
 }
 
 TEST(OrbitBadInput, ZeroPosition) {
   State s = to_state(kGood);
   s.r_eci_m.setZero();
-  expect_error_naming([&] { (void)to_elements(s); }, "r_eci_m is zero");
+  test::expect_error([&] { (void)to_elements(s); }, "r_eci_m is zero");
 }
 
 TEST(OrbitBadInput, NotAnEllipse) {
   State s = to_state(kGood);
   s.v_eci_mps *= 1.5;  // above escape speed (sqrt(2) x circular)
-  expect_error_naming([&] { (void)to_elements(s); }, "not on an elliptic orbit");
+  test::expect_error([&] { (void)to_elements(s); }, "not on an elliptic orbit");
   s = to_state(kGood);
   s.v_eci_mps = s.r_eci_m.normalized() * 100.0;  // radial: r x v = 0
-  expect_error_naming([&] { (void)to_elements(s); }, "angular momentum");
-  expect_error_naming([&] { (void)to_elements(to_state(kGood), -1.0); }, "mu");
+  test::expect_error([&] { (void)to_elements(s); }, "angular momentum");
+  test::expect_error([&] { (void)to_elements(to_state(kGood), -1.0); }, "mu");
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "magadcs/error.hpp"
 #include "magadcs/orbit/elements.hpp"
 #include "magadcs/orbit/kepler.hpp"
+#include "support.hpp"
 
 namespace magadcs::orbit {
 namespace {
@@ -127,20 +128,10 @@ TEST(KeplerSolver, AnomalyLandmarks) {
 
 TEST(KeplerSolver, BadEccentricityOrAngle) {
   for (double e : {1.0, 1.5, -0.1, kNaN}) {
-    try {
-      (void)solve_kepler(1.0, e);
-      ADD_FAILURE() << "no error for e = " << e;
-    } catch (const Error& err) {
-      EXPECT_NE(std::string(err.what()).find("e = "), std::string::npos) << err.what();
-    }
+    test::expect_error([&] { (void)solve_kepler(1.0, e); }, "e = ");
   }
-  try {
-    (void)solve_kepler(kInf, 0.1);
-    ADD_FAILURE();
-  } catch (const Error& err) {
-    EXPECT_NE(std::string(err.what()).find("mean anomaly"), std::string::npos) << err.what();
-  }
-  EXPECT_THROW((void)mean_from_true(kNaN, 0.1), Error);
+  test::expect_error([&] { (void)solve_kepler(kInf, 0.1); }, "mean anomaly");
+  test::expect_error([&] { (void)mean_from_true(kNaN, 0.1); }, {"true anomaly = nan", "not finite"});
 }
 
 // Kepler's third law (eq. 3.16) on Curtis, Orbital Mechanics for Engineering Students, 3rd ed.
@@ -154,8 +145,8 @@ TEST(KeplerOrbit, PeriodIsKeplersThirdLaw) {
   EXPECT_NEAR(mean_motion_radps(42164e3, mu) * 42164e3, 3074.7, 0.07);
   const double a = kEarthEquatorialRadius_m + 380e3;
   EXPECT_NEAR(period_s(a) * mean_motion_radps(a), 2.0 * M_PI, 1e-14);
-  EXPECT_THROW((void)period_s(-1.0), Error);
-  EXPECT_THROW((void)mean_motion_radps(0.0), Error);
+  test::expect_error([&] { (void)period_s(-1.0); }, {"period: a_m = -1 m", "not positive"});
+  test::expect_error([&] { (void)mean_motion_radps(0.0); }, {"mean motion: a_m = 0 m", "not positive"});
 }
 
 Elements hokiesat(double e) {
@@ -212,9 +203,10 @@ TEST(KeplerOrbit, EpochPeriodicityAndContinuity) {
 TEST(KeplerOrbit, ConstructorValidates) {
   Elements el = hokiesat(0.001);
   el.a_m = 6000e3;
-  EXPECT_THROW(KeplerOrbit{el}, Error);
-  EXPECT_THROW(KeplerOrbit(hokiesat(0.001), -1.0), Error);
-  EXPECT_THROW((void)KeplerOrbit(hokiesat(0.001)).state(kNaN), Error);
+  test::expect_error([&] { KeplerOrbit{el}; }, {"perigee radius", "below the Earth's equatorial radius"});
+  test::expect_error([&] { KeplerOrbit(hokiesat(0.001), -1.0); }, {"KeplerOrbit: mu = -1", "not positive"});
+  test::expect_error([&] { (void)KeplerOrbit(hokiesat(0.001)).state(kNaN); },
+                     {"KeplerOrbit: t_s = nan", "not finite"});
 }
 
 }  // namespace

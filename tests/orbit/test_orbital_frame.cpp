@@ -19,6 +19,7 @@
 #include "magadcs/orbit/orbital_frame.hpp"
 #include "magadcs/orbit/propagator.hpp"
 #include "magadcs/time/epoch.hpp"
+#include "support.hpp"
 
 namespace magadcs::orbit {
 namespace {
@@ -168,16 +169,11 @@ TEST(OrbitalFrame, J2YawRateMatchesFiniteDifference) {
 
 TEST(OrbitBadInput, OrbitalFrameNeedsAnOrbitPlane) {
   const State radial{Eigen::Vector3d(7000e3, 0, 0), Eigen::Vector3d(100, 0, 0)};
-  try {
-    (void)R_oi(radial);
-    ADD_FAILURE();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("angular momentum"), std::string::npos) << e.what();
-  }
+  test::expect_error([&] { (void)R_oi(radial); }, "angular momentum");
   const State origin{Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 7000, 0)};
-  EXPECT_THROW((void)w_oi_o_radps(origin), Error);
+  test::expect_error([&] { (void)w_oi_o_radps(origin); }, "w_oi_o_radps: r_eci_m is zero");
   const State nan{Eigen::Vector3d(kNaN, 0, 0), Eigen::Vector3d(0, 7000, 0)};
-  EXPECT_THROW((void)R_oi(nan), Error);
+  test::expect_error([&] { (void)R_oi(nan); }, "R_oi: r_eci_m or v_eci_mps is not finite");
 }
 
 // At 2000-01-01 0h UTC the angle is Epoch::gmst_rad there exactly (the same ERFA call), i.e.
@@ -199,7 +195,8 @@ TEST(OrbitEarthRotation, AngleAndRate) {
   EXPECT_NEAR(
       std::remainder(earth_rotation_angle_rad(e, 86164.0905) - earth_rotation_angle_rad(e, 0.0), 2 * M_PI),
       0.0, 1e-8);
-  EXPECT_THROW((void)earth_rotation_angle_rad(e, kNaN), Error);
+  test::expect_error([&] { (void)earth_rotation_angle_rad(e, kNaN); },
+                     {"earth_rotation_angle_rad: t_s = nan", "not finite"});
 }
 
 // The ECEF velocity is the time derivative of the ECEF position along an orbit: central

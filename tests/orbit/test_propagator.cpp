@@ -13,6 +13,7 @@
 #include "magadcs/orbit/elements.hpp"
 #include "magadcs/orbit/kepler.hpp"
 #include "magadcs/orbit/propagator.hpp"
+#include "support.hpp"
 
 namespace magadcs::orbit {
 namespace {
@@ -249,43 +250,25 @@ TEST(OrbitBadInput, PropagateRejectsBadStateAndTime) {
   const State good = to_state({7000e3, 0.01, 1.0, 0.0, 0.0, 0.0});
   State s = good;
   s.r_eci_m.x() = kNaN;
-  EXPECT_THROW((void)propagate(s, 10.0), Error);
+  test::expect_error([&] { (void)propagate(s, 10.0); }, {"r_eci_m = (nan, 0, 0) m", "not finite"});
   s = good;
   s.r_eci_m.setZero();
-  try {
-    (void)propagate(s, 10.0);
-    ADD_FAILURE();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("r_eci_m"), std::string::npos) << e.what();
-  }
-  try {
-    (void)propagate(good, kInf);
-    ADD_FAILURE();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("time"), std::string::npos) << e.what();
-  }
+  test::expect_error([&] { (void)propagate(s, 10.0); }, "r_eci_m");
+  test::expect_error([&] { (void)propagate(good, kInf); }, "time");
   PropagatorOptions bad;
   bad.rtol = -1.0;
-  EXPECT_THROW((void)propagate(good, 10.0, bad), Error);
-  EXPECT_THROW((void)gravity_accel_eci(Eigen::Vector3d::Zero(), true), Error);
+  test::expect_error([&] { (void)propagate(good, 10.0, bad); },
+                     {"propagate: tolerances rtol = -1", "must be non-negative"});
+  test::expect_error([&] { (void)gravity_accel_eci(Eigen::Vector3d::Zero(), true); },
+                     "gravity_accel_eci: r_eci_m is zero");
   // radial fall into the centre (reached after ~1030 s): the step size collapses
   const State fall{Eigen::Vector3d(7000e3, 0, 0), Eigen::Vector3d::Zero()};
-  try {
-    (void)propagate(fall, 3000.0);
-    ADD_FAILURE();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("Earth's centre"), std::string::npos) << e.what();
-  }
+  test::expect_error([&] { (void)propagate(fall, 3000.0); }, "Earth's centre");
   // tolerances no double can meet are refused up front, not wandered through
   PropagatorOptions impossible;
   impossible.rtol = 0.0;
   impossible.atol_m = 1e-20;
-  try {
-    (void)propagate(good, 100.0, impossible);
-    ADD_FAILURE();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("below double precision"), std::string::npos) << e.what();
-  }
+  test::expect_error([&] { (void)propagate(good, 100.0, impossible); }, "below double precision");
 }
 
 }  // namespace

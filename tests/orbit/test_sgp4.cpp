@@ -438,13 +438,9 @@ TEST(Sgp4Api, EpochAndUnits) {
 TEST(Sgp4Api, InitialisationErrors) {
   Tle bad = parse_tle(kL1, kL2);
   bad.mean_motion_radps = -1e-3;
-  try {
-    const Sgp4 s(bad);
-    ADD_FAILURE() << "no Error";
-  } catch (const Error& e) {
-    EXPECT_EQ(std::string(e.what()),
-              "Sgp4: element set of catalog number 5: initialisation error 2 (mean motion not positive)");
-  }
+  const std::string init_msg =
+      "Sgp4: element set of catalog number 5: initialisation error 2 (mean motion not positive)";
+  EXPECT_EQ(test::expect_error([&] { const Sgp4 s(bad); }, std::string_view(init_msg)), init_msg);
   const Sgp4 quiet(bad, no_throw());
   EXPECT_EQ(quiet.init_error(), Sgp4Error::mean_motion);
   EXPECT_EQ(quiet.propagate(10.0).error, Sgp4Error::mean_motion);
@@ -459,7 +455,7 @@ TEST(Sgp4Api, InitialisationErrors) {
   EXPECT_EQ(Sgp4(inside, no_throw()).init_error(), Sgp4Error::mean_eccentricity);
   Tle nan = parse_tle(kL1, kL2);
   nan.inclination_rad = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THROW(Sgp4{nan}, Error);
+  test::expect_error([&] { Sgp4{nan}; }, {"element set 5", "non-finite element"});
 
   // a perigee below the surface at epoch is a warning, not an error (code 5 is retired)
   Tle low = parse_tle(kL1, kL2);
@@ -649,14 +645,13 @@ TEST(TemeFrames, GcrsDiffersByPrecessionSinceJ2000) {
 TEST(TemeFrames, RejectsNonFiniteInput) {
   const Eigen::Vector3d bad(1.0, std::numeric_limits<double>::quiet_NaN(), 0.0);
   const Epoch t = example_3_15_epoch();
-  EXPECT_THROW(teme_to_ecef(bad, Eigen::Vector3d::Zero(), t), Error);
-  EXPECT_THROW(teme_to_eci(Eigen::Vector3d::Ones(), bad, t), Error);
-  EXPECT_THROW(teme_to_gcrs(bad, Eigen::Vector3d::Zero(), t), Error);
-  try {
-    teme_to_ecef(bad, Eigen::Vector3d::Zero(), t);
-  } catch (const Error& e) {
-    EXPECT_EQ(std::string(e.what()), "teme_to_ecef: r_teme_m = (1, nan, 0) is not finite");
-  }
+  EXPECT_EQ(
+      test::expect_error([&] { teme_to_ecef(bad, Eigen::Vector3d::Zero(), t); }, "r_teme_m = (1, nan, 0)"),
+      "teme_to_ecef: r_teme_m = (1, nan, 0) is not finite");
+  test::expect_error([&] { teme_to_eci(Eigen::Vector3d::Ones(), bad, t); },
+                     {"teme_to_eci: v_teme_mps = (1, nan, 0)", "not finite"});
+  test::expect_error([&] { teme_to_gcrs(bad, Eigen::Vector3d::Zero(), t); },
+                     {"teme_to_gcrs: r_teme_m = (1, nan, 0)", "not finite"});
 }
 
 }  // namespace

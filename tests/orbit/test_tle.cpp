@@ -12,6 +12,7 @@
 #include "magadcs/error.hpp"
 #include "magadcs/orbit/sgp4.hpp"
 #include "magadcs/orbit/tle.hpp"
+#include "support.hpp"
 
 namespace magadcs::orbit {
 namespace {
@@ -20,17 +21,8 @@ constexpr double kDeg = M_PI / 180.0;
 constexpr double kRevPerDay = 2.0 * M_PI / 86400.0;  // rev/day -> rad/s
 
 // Asserts that `stmt` throws magadcs::Error with exactly the message `msg`.
-#define EXPECT_ERROR_MESSAGE(stmt, msg)            \
-  EXPECT_THROW(                                    \
-      {                                            \
-        try {                                      \
-          stmt;                                    \
-        } catch (const Error& e) {                 \
-          EXPECT_EQ(std::string(e.what()), (msg)); \
-          throw;                                   \
-        }                                          \
-      },                                           \
-      Error)
+#define EXPECT_ERROR_MESSAGE(stmt, msg) \
+  EXPECT_EQ(test::expect_error([&] { stmt; }, std::string_view(msg)), (msg))
 
 // Vanguard 1 as in Vallado et al., "Revisiting Spacetrack Report #3", AIAA 2006-6753 (the first
 // element set of its verification file SGP4-VER.TLE).
@@ -440,7 +432,8 @@ TEST(OmmJson, BadRecords) {
                        "gp.json: element 0: OBJECT_NAME: expected text, found the number 17");
   EXPECT_ERROR_MESSAGE(parse_omm_json_text("[1]", "gp.json"), "gp.json: element 0: not an object");
   EXPECT_ERROR_MESSAGE(parse_omm_json_text("42", "gp.json"), "gp.json: expected an array of OMM objects");
-  EXPECT_THROW(parse_omm_json_text("[{", "gp.json"), Error);
+  test::expect_error([&] { parse_omm_json_text("[{", "gp.json"); },
+                     {"gp.json: not valid JSON", "line 1, column 3"});
 }
 
 }  // namespace

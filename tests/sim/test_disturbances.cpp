@@ -14,11 +14,12 @@
 #include "magadcs/error.hpp"
 #include "magadcs/field/loaders.hpp"
 #include "magadcs/io/scenario.hpp"
-#include "magadcs/orbit/elements.hpp"
 #include "magadcs/orbit/earth_rotation.hpp"
+#include "magadcs/orbit/elements.hpp"
 #include "magadcs/orbit/orbital_frame.hpp"
 #include "magadcs/orbit/tle.hpp"
 #include "magadcs/sim/simulator.hpp"
+#include "support.hpp"
 
 namespace magadcs::sim {
 namespace {
@@ -156,23 +157,12 @@ TEST(Disturbances, BelowTheAtmosphereFloorIsAnError) {
                                0.0, 0.0, 180.0 * kDeg});  // apogee 300 km at t = 0, perigee 95 km
   sc.duration_s = 6000.0;
   sc.output_step_s = 60.0;
-  try {
-    (void)simulate(sc, control::NoControl());
-    ADD_FAILURE() << "no error below the floor";
-  } catch (const Error& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find("drag at t = "), std::string::npos) << m;
-    EXPECT_NE(m.find("below the model's floor"), std::string::npos) << m;
-  }
+  test::expect_error([&] { (void)simulate(sc, control::NoControl()); },
+                     {"drag at t = ", "below the model's floor"});
   // drag with no surface
   Scenario bare = drag_scenario(0.0);
   bare.spacecraft.plates.clear();
-  try {
-    (void)simulate(bare, control::NoControl());
-    ADD_FAILURE() << "no error without plates";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("needs the spacecraft's surface"), std::string::npos) << e.what();
-  }
+  test::expect_error([&] { (void)simulate(bare, control::NoControl()); }, "needs the spacecraft's surface");
 }
 
 const std::string kDisturbed = R"(name: t

@@ -13,6 +13,7 @@
 #include "magadcs/orbit/kepler.hpp"
 #include "magadcs/orbit/orbital_frame.hpp"
 #include "magadcs/sim/kepler_track.hpp"
+#include "support.hpp"
 
 namespace magadcs::sim {
 namespace {
@@ -69,16 +70,22 @@ TEST(KeplerTrack, MatchesTheOrbitLayersClosedForm) {
 
 TEST(KeplerTrack, BadStatesAreErrors) {
   const orbit::State good = orbit::to_state({7000e3, 0.01, 1.0, 0.0, 0.0, 0.0});
-  const auto fails = [](const orbit::State& s, double mu) {
-    EXPECT_THROW(KeplerTrack(s, mu, 0.5), Error);
+  const auto fails = [](const orbit::State& s, double mu, const char* message_part) {
+    test::expect_error([&] { KeplerTrack(s, mu, 0.5); }, {"orbit state: ", message_part});
   };
-  fails({Eigen::Vector3d::Zero(), good.v_eci_mps}, orbit::kMuEarth_m3ps2);
-  fails({good.r_eci_m, Eigen::Vector3d(kNaN, 0, 0)}, orbit::kMuEarth_m3ps2);
-  fails({good.r_eci_m, 2.0 * good.v_eci_mps}, orbit::kMuEarth_m3ps2);  // hyperbolic
-  fails({good.r_eci_m, 0.1 * good.r_eci_m}, orbit::kMuEarth_m3ps2);   // radial: no plane
-  fails(good, 0.0);
-  fails(good, -1.0);
-  fails(good, kNaN);
+  const auto fails_mu = [](const orbit::State& s, double mu, const char* message_part) {
+    test::expect_error([&] { KeplerTrack(s, mu, 0.5); }, {"gravitational parameter", message_part});
+  };
+  fails({Eigen::Vector3d::Zero(), good.v_eci_mps}, orbit::kMuEarth_m3ps2, "r_eci_m is zero");
+  fails({good.r_eci_m, Eigen::Vector3d(kNaN, 0, 0)}, orbit::kMuEarth_m3ps2,
+        "v_eci_mps = (nan, 0, 0) m/s is not finite");
+  fails({good.r_eci_m, 2.0 * good.v_eci_mps}, orbit::kMuEarth_m3ps2,
+        "is not on an elliptic orbit");  // hyperbolic
+  fails({good.r_eci_m, 0.1 * good.r_eci_m}, orbit::kMuEarth_m3ps2,
+        "angular momentum r_eci_m x v_eci_mps is zero");  // radial: no plane
+  fails_mu(good, 0.0, "mu = 0 is not positive");
+  fails_mu(good, -1.0, "mu = -1 is not positive");
+  fails_mu(good, kNaN, "mu = nan is not positive");
   EXPECT_NO_THROW(KeplerTrack(good, orbit::kMuEarth_m3ps2, 0.5));
 }
 

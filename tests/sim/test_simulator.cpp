@@ -9,10 +9,11 @@
 #include "magadcs/error.hpp"
 #include "magadcs/field/geodesy.hpp"
 #include "magadcs/field/loaders.hpp"
+#include "magadcs/orbit/elements.hpp"
 #include "magadcs/orbit/orbital_frame.hpp"
 #include "magadcs/orbit/propagator.hpp"
-#include "magadcs/orbit/elements.hpp"
 #include "magadcs/sim/simulator.hpp"
+#include "support.hpp"
 
 namespace magadcs::sim {
 namespace {
@@ -248,25 +249,25 @@ TEST(Simulator, BadScenariosAreErrors) {
   const control::NoControl none;
   Scenario sc = base_scenario();
   sc.duration_s = 0.0;
-  EXPECT_THROW(simulate(sc, none), Error);
+  test::expect_error([&] { simulate(sc, none); }, "duration must be positive and finite");
   sc = base_scenario();
   sc.output_step_s = -1.0;
-  EXPECT_THROW(simulate(sc, none), Error);
+  test::expect_error([&] { simulate(sc, none); }, "output step must be positive and finite");
   sc = base_scenario();
   sc.integrator.step_s = 0.0;
-  EXPECT_THROW(simulate(sc, none), Error);
+  test::expect_error([&] { simulate(sc, none); }, "integrator step must be positive and finite");
   sc = base_scenario();
   sc.q_bo0 = Quaternion(0, 0, 0, 0);
-  EXPECT_THROW(simulate(sc, none), Error);
+  test::expect_error([&] { simulate(sc, none); }, "quaternion is zero");
   sc = base_scenario();
   sc.orbit0.r_eci_m = Eigen::Vector3d(6000e3, 0, 0);  // inside the Earth
-  EXPECT_THROW(simulate(sc, none), Error);
+  test::expect_error([&] { simulate(sc, none); }, {"perigee radius", "below the Earth's equatorial radius"});
   sc = base_scenario();
   sc.w0_radps = Eigen::Vector3d(NAN, 0, 0);
-  EXPECT_THROW(simulate(sc, none), Error);
+  test::expect_error([&] { simulate(sc, none); }, "initial angular velocity is not finite");
   sc = base_scenario();
   sc.field.dipole.reset();
-  EXPECT_THROW(simulate(sc, none), Error);
+  test::expect_error([&] { simulate(sc, none); }, "no field model");
 }
 
 // What passes as numbers but no spacecraft or run has, and more work than simulator.hpp's
@@ -274,12 +275,7 @@ TEST(Simulator, BadScenariosAreErrors) {
 TEST(Simulator, MagnitudesAndWorkAreBounded) {
   const control::NoControl none;
   const auto refused = [&](const Scenario& sc, const std::string& want, const control::Controller& c) {
-    try {
-      (void)simulate(sc, c);
-      ADD_FAILURE() << "no error; want " << want;
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find(want), std::string::npos) << e.what();
-    }
+    test::expect_error([&] { (void)simulate(sc, c); }, want);
   };
   Scenario sc = base_scenario();
   sc.spacecraft.inertia = Inertia::diagonal(1e300, 1.4e300, 0.6e300);
@@ -441,12 +437,7 @@ TEST(Simulator, KeplerOrbitRejectsJ2) {
   Scenario sc = base_scenario();
   sc.orbit_propagation = OrbitPropagation::kepler;
   sc.j2 = true;
-  try {
-    simulate(sc, control::NoControl());
-    FAIL() << "no error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("kepler"), std::string::npos) << e.what();
-  }
+  test::expect_error([&] { simulate(sc, control::NoControl()); }, "kepler");
 }
 
 }  // namespace

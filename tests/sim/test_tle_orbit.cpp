@@ -128,13 +128,10 @@ std::string tle_edited(const std::string& from, const std::string& to) {
   return s.replace(p, from.size(), to);
 }
 
+// The message of the error the scenario text gives (every one names the file, s.yaml:LINE:); the
+// callers check the key and cause.
 std::string error_of(const std::string& text) {
-  try {
-    (void)io::parse_scenario(text, "s.yaml");
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
+  return test::expect_error([&] { (void)io::parse_scenario(text, "s.yaml"); }, "s.yaml:");
 }
 
 TEST(TleOrbit, ScenarioKeyAndBadSets) {
@@ -192,20 +189,12 @@ TEST(TleOrbit, ScenarioKeyFromAFile) {
   const io::LoadedScenario by_name =
       io::parse_scenario(with("  tle: {file: two.tle, name: ISS (ZARYA)}"), "s.yaml", dir.string());
   EXPECT_EQ(by_name.scenario.tle->catalog_number, 25544);
-  std::string m;
-  try {
-    (void)io::parse_scenario(with("  tle: {file: two.tle}"), "s.yaml", dir.string());
-  } catch (const Error& e) {
-    m = e.what();
-  }
-  EXPECT_NE(m.find("s.yaml:6: orbit.tle: 2 element sets"), std::string::npos) << m;
-  m.clear();
-  try {
-    (void)io::parse_scenario(with("  tle: {file: two.tle, catalog: 1}"), "s.yaml", dir.string());
-  } catch (const Error& e) {
-    m = e.what();
-  }
-  EXPECT_NE(m.find("no element set"), std::string::npos) << m;
+  test::expect_error(
+      [&] { (void)io::parse_scenario(with("  tle: {file: two.tle}"), "s.yaml", dir.string()); },
+      "s.yaml:6: orbit.tle: 2 element sets");
+  test::expect_error(
+      [&] { (void)io::parse_scenario(with("  tle: {file: two.tle, catalog: 1}"), "s.yaml", dir.string()); },
+      {"s.yaml:6: orbit.tle:", "no element set"});
   std::filesystem::remove_all(dir);
 }
 

@@ -4,6 +4,7 @@
 
 #include "magadcs/error.hpp"
 #include "magadcs/time/epoch.hpp"
+#include "support.hpp"
 
 namespace magadcs {
 namespace {
@@ -78,19 +79,18 @@ TEST(Epoch, ParseIso) {
 }
 
 TEST(Epoch, BadInputIsAnError) {
-  EXPECT_THROW(Epoch::parse("2025-13-01"), Error);
-  EXPECT_THROW(Epoch::parse("2025-02-30"), Error);
-  EXPECT_THROW(Epoch::parse("2025-02-01T25:00"), Error);
-  EXPECT_THROW(Epoch::parse("yesterday"), Error);
-  EXPECT_THROW(Epoch::parse("2025-02-01T10:00:00junk"), Error);
-  EXPECT_THROW(Epoch::from_decimal_year(std::nan("")), Error);
-  EXPECT_THROW(Epoch::from_decimal_year(INFINITY), Error);
-  EXPECT_THROW(Epoch::from_utc(2025, 1, 1, 0, 0, NAN), Error);
-  try {
-    Epoch::parse("2025-13-01");
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("month"), std::string::npos) << e.what();
-  }
+  test::expect_error([&] { Epoch::parse("2025-13-01"); }, {"2025-13-01", "bad month"});
+  test::expect_error([&] { Epoch::parse("2025-02-30"); }, {"2025-02-30", "bad day"});
+  test::expect_error([&] { Epoch::parse("2025-02-01T25:00"); }, {"2025-02-01 25:00", "bad hour"});
+  test::expect_error([&] { Epoch::parse("yesterday"); }, {"'yesterday'", "expected YYYY-MM-DD"});
+  test::expect_error([&] { Epoch::parse("2025-02-01T10:00:00junk"); },
+                     {"'2025-02-01T10:00:00junk'", "expected YYYY-MM-DD"});
+  test::expect_error([&] { Epoch::from_decimal_year(std::nan("")); },
+                     {"invalid decimal year nan", "must be finite"});
+  test::expect_error([&] { Epoch::from_decimal_year(INFINITY); },
+                     {"invalid decimal year inf", "must be finite"});
+  test::expect_error([&] { Epoch::from_utc(2025, 1, 1, 0, 0, NAN); }, "seconds is not finite");
+  test::expect_error([&] { Epoch::parse("2025-13-01"); }, {"2025-13-01", "month"});
 }
 
 // Times that do not exist are refused, not rolled over into the next minute or day; a real
@@ -98,12 +98,7 @@ TEST(Epoch, BadInputIsAnError) {
 // any form strtod reads.
 TEST(Epoch, ImpossibleTimesAreRefused) {
   const auto refused = [](const char* iso, const std::string& want) {
-    try {
-      (void)Epoch::parse(iso);
-      ADD_FAILURE() << "no error for " << iso;
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find(want), std::string::npos) << iso << ": " << e.what();
-    }
+    test::expect_error([&] { (void)Epoch::parse(iso); }, want);
   };
   refused("1999-07-27T12:00:99.5", "12:00:99.500000: bad seconds (0 to below 60");
   refused("1999-07-27T12:00:60", "bad seconds");  // not a leap-second day
@@ -118,19 +113,9 @@ TEST(Epoch, ImpossibleTimesAreRefused) {
   refused("1999-07-27T24:00", "bad hour");
   EXPECT_EQ(Epoch::parse("2016-12-31T23:59:60.5").iso(), "2016-12-31T23:59:60.500Z");
   EXPECT_EQ(Epoch::parse("1999-07-27T00:00:59.999").iso(), "1999-07-27T00:00:59.999Z");
-  try {
-    (void)Epoch::from_utc(2025, 1, 1, 0, 0, 1e300);
-    ADD_FAILURE() << "no error for 1e300 s";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("00:00:1e+300: bad seconds"), std::string::npos) << e.what();
-  }
-  try {
-    (void)Epoch::from_decimal_year(1e300);
-    ADD_FAILURE() << "no error for the year 1e300";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("invalid decimal year 1e+300: must be finite"), std::string::npos)
-        << e.what();
-  }
+  test::expect_error([&] { (void)Epoch::from_utc(2025, 1, 1, 0, 0, 1e300); }, "00:00:1e+300: bad seconds");
+  test::expect_error([&] { (void)Epoch::from_decimal_year(1e300); },
+                     "invalid decimal year 1e+300: must be finite");
 }
 
 }  // namespace
