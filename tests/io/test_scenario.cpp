@@ -4,12 +4,15 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
+#include <sstream>
 
 #include "io/scenario_error.hpp"
 #include "magadcs/error.hpp"
 #include "magadcs/io/results.hpp"
 #include "magadcs/io/scenario.hpp"
+#include "magadcs/sim/simulator.hpp"
 #include "support.hpp"
 
 namespace magadcs::io {
@@ -266,6 +269,65 @@ TEST(Results, RefusedBeforeAnythingIsWritten) {
   EXPECT_TRUE(std::filesystem::exists(dir / "history.csv"));
   EXPECT_FALSE(std::filesystem::exists(dir / ".history.csv.tmp"));
   std::filesystem::remove_all(dir);
+}
+
+// Every column of history.csv holds the quantity its header names, in the header's unit: one
+// sample whose every value is distinct, written and read back by name. The reference is the
+// sample itself (a column swapped, or the quaternion written scalar first, fails); %.10g keeps
+// 10 significant digits, so each value is compared to 1e-9 relative.
+TEST(Results, HistoryColumnsCarryTheirValues) {
+  sim::Result r;
+  sim::Sample x;
+  int k = 0;
+  auto next = [&k] { return 0.1 + 0.0137 * ++k; };  // distinct, none a multiple of another's unit
+  auto vec = [&] {
+    const double a = next(), b = next(), c = next();
+    return Eigen::Vector3d(a, b, c);
+  };
+  x.t_s = 12.5;
+  x.q_bo = Quaternion(0.1, -0.2, 0.3, std::sqrt(1.0 - 0.14));
+  x.euler123_rad = vec(), x.w_bo_radps = vec(), x.w_bi_radps = vec();
+  x.B_body_T = 1e-6 * vec(), x.B_orbit_T = 1e-6 * vec();
+  x.M_cmd_Am2 = vec(), x.M_applied_Am2 = vec(), x.torque_gg_Nm = vec(), x.torque_mag_Nm = vec();
+  x.pointing_error_rad = next(), x.body_error_rad = next();
+  x.torque_residual_Nm = vec(), x.torque_drag_Nm = vec(), x.torque_srp_Nm = vec();
+  x.density_kgpm3 = next(), x.sun_fraction = next();
+  r.history.push_back(x);
+  std::ostringstream o;
+  write_history_csv(o, r);
+  std::istringstream in(o.str());
+  std::string head, row;
+  std::getline(in, head), std::getline(in, row);
+  std::map<std::string, double> v;
+  std::istringstream hs(head), rs(row);
+  for (std::string h, c; std::getline(hs, h, ',') && std::getline(rs, c, ',');) v[h] = std::stod(c);
+  const double deg = 180.0 / M_PI;
+  std::vector<std::pair<std::string, double>> want = {{"t_s", x.t_s},
+                                                      {"q1_bo", 0.1},
+                                                      {"q2_bo", -0.2},
+                                                      {"q3_bo", 0.3},
+                                                      {"q4_bo", std::sqrt(1.0 - 0.14)},
+                                                      {"pointing_error_deg", x.pointing_error_rad * deg},
+                                                      {"body_axes_error_deg", x.body_error_rad * deg},
+                                                      {"density_kgpm3", x.density_kgpm3},
+                                                      {"sun_fraction", x.sun_fraction}};
+  auto add3 = [&](const std::string& pre, const std::string& post, const Eigen::Vector3d& a, double scale) {
+    for (int i = 0; i < 3; ++i) want.emplace_back(pre + std::to_string(i + 1) + post, a[i] * scale);
+  };
+  want.emplace_back("roll_deg", x.euler123_rad[0] * deg),
+      want.emplace_back("pitch_deg", x.euler123_rad[1] * deg);
+  want.emplace_back("yaw_deg", x.euler123_rad[2] * deg);
+  add3("w", "_bo_radps", x.w_bo_radps, 1.0), add3("w", "_bi_radps", x.w_bi_radps, 1.0);
+  add3("B", "_body_nT", x.B_body_T, 1e9), add3("B", "_orbit_nT", x.B_orbit_T, 1e9);
+  add3("M", "_cmd_Am2", x.M_cmd_Am2, 1.0), add3("M", "_Am2", x.M_applied_Am2, 1.0);
+  add3("g", "_gg_Nm", x.torque_gg_Nm, 1.0), add3("g", "_mag_Nm", x.torque_mag_Nm, 1.0);
+  add3("g", "_residual_Nm", x.torque_residual_Nm, 1.0), add3("g", "_drag_Nm", x.torque_drag_Nm, 1.0);
+  add3("g", "_srp_Nm", x.torque_srp_Nm, 1.0);
+  EXPECT_EQ(v.size(), want.size()) << head;  // every column is one of these, none twice
+  for (const auto& [name, value] : want) {
+    ASSERT_TRUE(v.count(name)) << "no column " << name << " in " << head;
+    EXPECT_NEAR(v[name], value, 1e-9 * std::abs(value)) << name;
+  }
 }
 
 // The work a run asks for is bounded (sim/simulator.hpp): refused at the key to change, saying
