@@ -123,6 +123,32 @@ TEST(Scenario, LqrControllerErrors) {
                      "s.yaml:13: controller:");
 }
 
+// The elements' angles are degrees in the file: the initial state's orbit normal is
+// (sin i sin RAAN, -sin i cos RAAN, cos i) and its position direction that of the argument of
+// latitude u = argp + nu (the textbook rotation 3-1-3, Vallado eq. 2-84), to 1e-12 (rounding of
+// the state's 7000 km and 7.5 km/s). A degree read as a radian (the mutation check's slip on
+// raan_deg) moves them by far more.
+TEST(Scenario, ElementAnglesAreDegrees) {
+  const double i = 51.6, O = 30.0, w = 40.0, nu = 50.0, d = M_PI / 180.0;
+  const std::string el = "  elements: {a_km: 6764.44, e: 0.001, i_deg: 51.6}";
+  const sim::Scenario sc =
+      parse_scenario(
+          edit(el,
+               "  elements: {a_km: 6764.44, e: 0.001, i_deg: 51.6, raan_deg: 30, argp_deg: 40, nu_deg: 50}"),
+          "s.yaml")
+          .scenario;
+  const Eigen::Vector3d h = sc.orbit0.r_eci_m.cross(sc.orbit0.v_eci_mps).normalized();
+  const Eigen::Vector3d h_want(std::sin(i * d) * std::sin(O * d), -std::sin(i * d) * std::cos(O * d),
+                               std::cos(i * d));
+  EXPECT_LT((h - h_want).norm(), 1e-12) << h.transpose();
+  const double u = (w + nu) * d;
+  const Eigen::Vector3d r_want(
+      std::cos(O * d) * std::cos(u) - std::sin(O * d) * std::sin(u) * std::cos(i * d),
+      std::sin(O * d) * std::cos(u) + std::cos(O * d) * std::sin(u) * std::cos(i * d),
+      std::sin(u) * std::sin(i * d));
+  EXPECT_LT((sc.orbit0.r_eci_m.normalized() - r_want).norm(), 1e-12) << sc.orbit0.r_eci_m.transpose();
+}
+
 // The physical checks of the API, reached through the file, each naming its key.
 TEST(Scenario, OrbitPropagation) {
   const std::string el = "  elements: {a_km: 6764.44, e: 0.001, i_deg: 51.6}";
