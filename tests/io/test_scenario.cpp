@@ -4,12 +4,15 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
+#include <sstream>
 
 #include "io/scenario_error.hpp"
 #include "magadcs/error.hpp"
 #include "magadcs/io/results.hpp"
 #include "magadcs/io/scenario.hpp"
+#include "magadcs/sim/simulator.hpp"
 #include "support.hpp"
 
 namespace magadcs::io {
@@ -81,12 +84,7 @@ TEST(Scenario, UnknownKeysWrongTypesMissingKeys) {
   expect_scenario_error(edit("  model: thesis-b1", "  model: thesis-b1\n  degree: 11"), 9, "field.degree",
                "exceeds the degree 10");
   expect_scenario_error(edit("duration_s: 100", "duration_s: 100\nduration_orbits: 2"), 1, "duration_s", "either");
-  try {
-    (void)parse_scenario("a: [1, 2", "s.yaml");
-    ADD_FAILURE() << "no error for broken YAML";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("s.yaml:1: not valid YAML"), std::string::npos) << e.what();
-  }
+  test::expect_error([&] { (void)parse_scenario("a: [1, 2", "s.yaml"); }, "s.yaml:1: not valid YAML");
 }
 
 // The LQR section: weights of the wrong size or not (semi-)definite, gains of the wrong shape,
@@ -121,12 +119,34 @@ TEST(Scenario, LqrControllerErrors) {
                "less than 1e-15: the Riccati solver cannot tell it from zero; raise Q or lower R");
   EXPECT_NO_THROW((void)parse_scenario(
       lqr("  Q: [1.0e-3, 1.0e-3, 1.0e-3, 1, 1, 1]\n  R: [1.0e-6, 1.0e-6, 1.0e-6]\n"), "s.yaml"));
-  try {
-    (void)parse_scenario(lqr("  Q: [0, 0, 0, 0, 0, 0]\n"), "s.yaml");
-    ADD_FAILURE() << "no error for an undetectable design";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("s.yaml:13: controller:"), std::string::npos) << e.what();
-  }
+  test::expect_error([&] { (void)parse_scenario(lqr("  Q: [0, 0, 0, 0, 0, 0]\n"), "s.yaml"); },
+                     "s.yaml:13: controller:");
+}
+
+// The elements' angles are degrees in the file: the initial state's orbit normal is
+// (sin i sin RAAN, -sin i cos RAAN, cos i) and its position direction that of the argument of
+// latitude u = argp + nu (the textbook rotation 3-1-3, Vallado eq. 2-84), to 1e-12 (rounding of
+// the state's 7000 km and 7.5 km/s). A degree read as a radian (the mutation check's slip on
+// raan_deg) moves them by far more.
+TEST(Scenario, ElementAnglesAreDegrees) {
+  const double i = 51.6, O = 30.0, w = 40.0, nu = 50.0, d = M_PI / 180.0;
+  const std::string el = "  elements: {a_km: 6764.44, e: 0.001, i_deg: 51.6}";
+  const sim::Scenario sc =
+      parse_scenario(
+          edit(el,
+               "  elements: {a_km: 6764.44, e: 0.001, i_deg: 51.6, raan_deg: 30, argp_deg: 40, nu_deg: 50}"),
+          "s.yaml")
+          .scenario;
+  const Eigen::Vector3d h = sc.orbit0.r_eci_m.cross(sc.orbit0.v_eci_mps).normalized();
+  const Eigen::Vector3d h_want(std::sin(i * d) * std::sin(O * d), -std::sin(i * d) * std::cos(O * d),
+                               std::cos(i * d));
+  EXPECT_LT((h - h_want).norm(), 1e-12) << h.transpose();
+  const double u = (w + nu) * d;
+  const Eigen::Vector3d r_want(
+      std::cos(O * d) * std::cos(u) - std::sin(O * d) * std::sin(u) * std::cos(i * d),
+      std::sin(O * d) * std::cos(u) + std::cos(O * d) * std::sin(u) * std::cos(i * d),
+      std::sin(u) * std::sin(i * d));
+  EXPECT_LT((sc.orbit0.r_eci_m.normalized() - r_want).norm(), 1e-12) << sc.orbit0.r_eci_m.transpose();
 }
 
 // The physical checks of the API, reached through the file, each naming its key.
@@ -188,16 +208,14 @@ TEST(Scenario, PeriodicLqr) {
   expect_scenario_error(k, 14, "controller.K", "no given K");
 }
 
-TEST(Scenario, MissingFileIsAnError) { EXPECT_THROW((void)load_scenario("/nonexistent/s.yaml"), Error); }
+TEST(Scenario, MissingFileIsAnError) {
+  test::expect_error([&] { (void)load_scenario("/nonexistent/s.yaml"); },
+                     "/nonexistent/s.yaml: cannot open the scenario file");
+}
 
 TEST(Scenario, FolderIsNotAScenarioFile) {
-  try {
-    (void)load_scenario(test::source_path("examples"));
-    ADD_FAILURE() << "no error for a folder";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("examples: is a folder, not a scenario file"), std::string::npos)
-        << e.what();
-  }
+  test::expect_error([&] { (void)load_scenario(test::source_path("examples")); },
+                     "examples: is a folder, not a scenario file");
 }
 
 // yaml-cpp keeps a repeated key and answers with the first: the second value, valid or not,
@@ -219,15 +237,9 @@ TEST(Scenario, DuplicateAndNonScalarKeys) {
   EXPECT_NO_THROW((void)parse_scenario(edit("  Kp: [1.0e-4, 1.0e-4, 1.0e-4]\n  Kd: [5.0e-3, 5.0e-3, 5.0e-3]",
                                             "  Kp: &g [1.0e-4, 1.0e-4, 1.0e-4]\n  Kd: *g"),
                                        "s.yaml"));
-  try {
-    (void)parse_requirements("floquet_radius_max: 0.5\nfloquet_radius_max: 2\n", "r.yaml");
-    ADD_FAILURE() << "no error for a repeated requirement";
-  } catch (const Error& e) {
-    EXPECT_NE(
-        std::string(e.what()).find("r.yaml:2: floquet_radius_max: given twice, on line 1 and on line 2"),
-        std::string::npos)
-        << e.what();
-  }
+  test::expect_error(
+      [&] { (void)parse_requirements("floquet_radius_max: 0.5\nfloquet_radius_max: 2\n", "r.yaml"); },
+      "r.yaml:2: floquet_radius_max: given twice, on line 1 and on line 2");
 }
 
 // The name names the run's files and folders (the report's case folder) and goes into JSON:
@@ -252,13 +264,9 @@ TEST(Scenario, NamesAreCheckedUpFront) {
   expect_scenario_error(edit("name: t", "name: \"\""), 1, "name", "is empty");
   EXPECT_NO_THROW((void)parse_scenario(edit("name: t", "name: " + std::string(100, 'x')), "s.yaml"));
   EXPECT_NO_THROW((void)parse_scenario(edit("name: t", "name: \"\xC3\x98rsted it's $(x)\""), "s.yaml"));
-  try {
-    check_scenario_name("\xED\xA0\x80");  // a UTF-16 surrogate, not a character
-    ADD_FAILURE() << "no error for a surrogate";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("name: is not valid UTF-8, 0xA0 at byte 2"), std::string::npos)
-        << e.what();
-  }
+  // a UTF-16 surrogate, not a character
+  test::expect_error([&] { check_scenario_name("\xED\xA0\x80"); },
+                     "name: is not valid UTF-8, 0xA0 at byte 2");
 }
 
 // write_results through the API: a name the JSON writer cannot take (invalid UTF-8 failed in it
@@ -275,28 +283,77 @@ TEST(Results, RefusedBeforeAnythingIsWritten) {
   ls.scenario.name =
       "a\xff"
       "b";
-  try {
-    write_results(dir.string(), ls.scenario, r, "pd");
-    ADD_FAILURE() << "no error for an invalid name";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("name: is not valid UTF-8, 0xFF at byte 2"), std::string::npos)
-        << e.what();
-  }
+  test::expect_error([&] { write_results(dir.string(), ls.scenario, r, "pd"); },
+                     "name: is not valid UTF-8, 0xFF at byte 2");
   EXPECT_FALSE(std::filesystem::exists(dir));
   ls.scenario.name = "t";
   std::ofstream(dir.string()) << "a file";
-  try {
-    write_results(dir.string(), ls.scenario, r, "pd");
-    ADD_FAILURE() << "no error for a file as the folder";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("results_refused: exists and is not a folder"), std::string::npos)
-        << e.what();
-  }
+  test::expect_error([&] { write_results(dir.string(), ls.scenario, r, "pd"); },
+                     "results_refused: exists and is not a folder");
   std::filesystem::remove(dir);
   write_results(dir.string(), ls.scenario, r, "pd");
   EXPECT_TRUE(std::filesystem::exists(dir / "history.csv"));
   EXPECT_FALSE(std::filesystem::exists(dir / ".history.csv.tmp"));
   std::filesystem::remove_all(dir);
+}
+
+// Every column of history.csv holds the quantity its header names, in the header's unit: one
+// sample whose every value is distinct, written and read back by name. The reference is the
+// sample itself (a column swapped, or the quaternion written scalar first, fails); %.10g keeps
+// 10 significant digits, so each value is compared to 1e-9 relative.
+TEST(Results, HistoryColumnsCarryTheirValues) {
+  sim::Result r;
+  sim::Sample x;
+  int k = 0;
+  auto next = [&k] { return 0.1 + 0.0137 * ++k; };  // distinct, none a multiple of another's unit
+  auto vec = [&] {
+    const double a = next(), b = next(), c = next();
+    return Eigen::Vector3d(a, b, c);
+  };
+  x.t_s = 12.5;
+  x.q_bo = Quaternion(0.1, -0.2, 0.3, std::sqrt(1.0 - 0.14));
+  x.euler123_rad = vec(), x.w_bo_radps = vec(), x.w_bi_radps = vec();
+  x.B_body_T = 1e-6 * vec(), x.B_orbit_T = 1e-6 * vec();
+  x.M_cmd_Am2 = vec(), x.M_applied_Am2 = vec(), x.torque_gg_Nm = vec(), x.torque_mag_Nm = vec();
+  x.pointing_error_rad = next(), x.body_error_rad = next();
+  x.torque_residual_Nm = vec(), x.torque_drag_Nm = vec(), x.torque_srp_Nm = vec();
+  x.density_kgpm3 = next(), x.sun_fraction = next();
+  r.history.push_back(x);
+  std::ostringstream o;
+  write_history_csv(o, r);
+  std::istringstream in(o.str());
+  std::string head, row;
+  std::getline(in, head), std::getline(in, row);
+  std::map<std::string, double> v;
+  std::istringstream hs(head), rs(row);
+  for (std::string h, c; std::getline(hs, h, ',') && std::getline(rs, c, ',');) v[h] = std::stod(c);
+  const double deg = 180.0 / M_PI;
+  std::vector<std::pair<std::string, double>> want = {{"t_s", x.t_s},
+                                                      {"q1_bo", 0.1},
+                                                      {"q2_bo", -0.2},
+                                                      {"q3_bo", 0.3},
+                                                      {"q4_bo", std::sqrt(1.0 - 0.14)},
+                                                      {"pointing_error_deg", x.pointing_error_rad * deg},
+                                                      {"body_axes_error_deg", x.body_error_rad * deg},
+                                                      {"density_kgpm3", x.density_kgpm3},
+                                                      {"sun_fraction", x.sun_fraction}};
+  auto add3 = [&](const std::string& pre, const std::string& post, const Eigen::Vector3d& a, double scale) {
+    for (int i = 0; i < 3; ++i) want.emplace_back(pre + std::to_string(i + 1) + post, a[i] * scale);
+  };
+  want.emplace_back("roll_deg", x.euler123_rad[0] * deg),
+      want.emplace_back("pitch_deg", x.euler123_rad[1] * deg);
+  want.emplace_back("yaw_deg", x.euler123_rad[2] * deg);
+  add3("w", "_bo_radps", x.w_bo_radps, 1.0), add3("w", "_bi_radps", x.w_bi_radps, 1.0);
+  add3("B", "_body_nT", x.B_body_T, 1e9), add3("B", "_orbit_nT", x.B_orbit_T, 1e9);
+  add3("M", "_cmd_Am2", x.M_cmd_Am2, 1.0), add3("M", "_Am2", x.M_applied_Am2, 1.0);
+  add3("g", "_gg_Nm", x.torque_gg_Nm, 1.0), add3("g", "_mag_Nm", x.torque_mag_Nm, 1.0);
+  add3("g", "_residual_Nm", x.torque_residual_Nm, 1.0), add3("g", "_drag_Nm", x.torque_drag_Nm, 1.0);
+  add3("g", "_srp_Nm", x.torque_srp_Nm, 1.0);
+  EXPECT_EQ(v.size(), want.size()) << head;  // every column is one of these, none twice
+  for (const auto& [name, value] : want) {
+    ASSERT_TRUE(v.count(name)) << "no column " << name << " in " << head;
+    EXPECT_NEAR(v[name], value, 1e-9 * std::abs(value)) << name;
+  }
 }
 
 // The work a run asks for is bounded (sim/simulator.hpp): refused at the key to change, saying
