@@ -169,20 +169,10 @@ TEST(Results, RefusesBadFolderAndNameBeforeWriting) {
   const fs::path top = fresh_dir("bad");
   fs::create_directories(top);
   std::ofstream(top / "file") << "x\n";
-  try {
-    ResultsWriter w((top / "file").string(), sc);
-    ADD_FAILURE() << "a file as the results folder was accepted";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("exists and is not a folder"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find((top / "file").string()), std::string::npos) << e.what();
-  }
+  const std::string file = (top / "file").string();
+  test::expect_error([&] { ResultsWriter w(file, sc); }, {file, "exists and is not a folder"});
   sc.name = "bad\xff";
-  try {
-    ResultsWriter w((top / "out").string(), sc);
-    ADD_FAILURE() << "an invalid name was accepted";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("UTF-8"), std::string::npos) << e.what();
-  }
+  test::expect_error([&] { ResultsWriter w((top / "out").string(), sc); }, {"name", "UTF-8"});
   EXPECT_FALSE(fs::exists(top / "out"));
   fs::remove_all(top);
 }
