@@ -31,7 +31,7 @@ D1@design@src/design/linear_model.cpp@LinearModel (input matrix scale)@factor 2:
 S1@sim@include/magadcs/sim/parts/gravity_gradient.hpp@GravityGradient::add_torque@factor: 2 mu/r^3 instead of 3 (eq. 3.43)@const double k = 3.0 * o.mu_r3;@const double k = 2.0 * o.mu_r3;@Simulator*:ScipyReference*:Disturbances*@-
 H1@hardware@src/hardware/coil.cpp@size_coil@factor 2 in the turns of eq. A.6@d.turns_exact = 4.0 * moment_Am2@d.turns_exact = 2.0 * moment_Am2@Coil*@cli.coil_table_a2
 I2@io@src/io/results.cpp@history_csv@index: the quaternion columns rotated by one (q2 q3 q4 q1)@for (int i = 0; i < 4; ++i) put(o, q[i]);@for (int i = 0; i < 4; ++i) put(o, q[(i + 1) % 4]);@Results*:Scenario*@cli.simulate
-L2@cli@apps/magadcs/field_command.cpp@Evaluator::evaluate (ECI frame)@sign: ECEF -> ECI by -GMST@B = field::ecef_to_eci(B, ep.gmst_rad());@B = field::ecef_to_eci(B, -ep.gmst_rad());@-@cli\.(single_point|json|frames|bad_line)
+L2@cli@apps/magadcs/field_eval.hpp@Evaluator::evaluate (ECI frame)@sign: ECEF -> ECI by -GMST@B = field::ecef_to_eci(B, ep.gmst_rad());@B = field::ecef_to_eci(B, -ep.gmst_rad());@-@cli\.(single_point|json|frames|bad_line)
 T2@time@src/time/epoch.cpp@Epoch::plus_seconds@factor 2: seconds / 43200 days@jd2_ + seconds / 86400.0}@jd2_ + seconds / 43200.0}@Epoch*:DecimalYear*:JulianDate*:Sidereal*:Sun*:Sgp4*:TleOrbit*:KeplerTrack*:Simulator*@-
 F1@field@src/field/model.cpp@FieldModel (Legendre recursion coefficients)@off-by-one: (n-1)(n-1) -> n(n-1) in the second recursion factor@std::sqrt(double((n - 1) * (n - 1) - m * m)) / d@std::sqrt(double(n * (n - 1) - m * m)) / d@FieldModel*:WmmReference*:IgrfReference*:GmtPeer*:IndependentPolynomialReference*:ThesisTable*:Truncation*:Builtins*@-
 O2@orbit@src/orbit/elements.cpp@to_state@sign: r = p / (1 - e cos nu)@const double r = p / (1.0 + el.e * std::cos(el.nu_rad));@const double r = p / (1.0 - el.e * std::cos(el.nu_rad));@OrbitElements*:OrbitBadInput*:KeplerOrbit*:KeplerSolver*:Propagator*:KeplerTrack*@-
@@ -42,7 +42,7 @@ D2@design@src/design/floquet.cpp@floquet@index: the spectral radius from the las
 S2@sim@include/magadcs/sim/parts/rigid_body.hpp@quaternion kinematics (eq. 3.42)@sign of one term of dq2/dt@d[1] = 0.5 * (q3 * w1 + q4 * w2 - q1 * w3);@d[1] = 0.5 * (q3 * w1 + q4 * w2 + q1 * w3);@Simulator*:ScipyReference*@-
 H2@hardware@src/hardware/analysis.cpp@slew@factor 2: peak rate alpha t instead of alpha t / 2@s.peak_rate_radps = s.accel_radps2 * 0.5 * s.time_s;@s.peak_rate_radps = s.accel_radps2 * s.time_s;@SlewTime*:GgStability*:PitchField*@cli.slew
 I1@io@src/io/scenario.cpp@parse_scenario (orbit.elements)@unit: raan_deg taken as radians@"raan_deg", 0.0) * kDeg,@"raan_deg", 0.0),@Scenario*:TleOrbit*:Results*@-
-L1@cli@apps/magadcs/field_command.cpp@Evaluator::evaluate (geocentric NED)@sign: X = +B_theta@e = field::elements_from_ned(-s.theta_T, s.phi_T, -s.r_T);@e = field::elements_from_ned(s.theta_T, s.phi_T, -s.r_T);@-@cli\.(single_point|json|frames|bad_line)
+L1@cli@apps/magadcs/field_eval.hpp@Evaluator::evaluate (geocentric NED)@sign: X = +B_theta@e = field::elements_from_ned(-s.theta_T, s.phi_T, -s.r_T);@e = field::elements_from_ned(s.theta_T, s.phi_T, -s.r_T);@-@cli\.(single_point|json|frames|bad_line)
 TABLE
 }
 
