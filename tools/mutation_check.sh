@@ -42,6 +42,7 @@ D2@design@src/design/floquet.cpp@floquet@index: the spectral radius from the las
 S2@sim@include/magadcs/sim/parts/rigid_body.hpp@quaternion kinematics (eq. 3.42)@sign of one term of dq2/dt@d[1] = 0.5 * (q3 * w1 + q4 * w2 - q1 * w3);@d[1] = 0.5 * (q3 * w1 + q4 * w2 + q1 * w3);@Simulator*:ScipyReference*@-
 H2@hardware@src/hardware/analysis.cpp@slew@factor 2: peak rate alpha t instead of alpha t / 2@s.peak_rate_radps = s.accel_radps2 * 0.5 * s.time_s;@s.peak_rate_radps = s.accel_radps2 * s.time_s;@SlewTime*:GgStability*:PitchField*@cli.slew
 I1@io@src/io/scenario.cpp@parse_scenario (orbit.elements)@unit: raan_deg taken as radians@"raan_deg", 0.0) * kDeg,@"raan_deg", 0.0),@Scenario*:TleOrbit*:Results*@-
+R1@reproduce@src/reproduce/thesis.cpp@thesis_cases (case 6.3.1)@factor 10: the P-D rate gain of eq. 6.5, Kd = 5e-3 -> 5e-4@c.Kd = 5e-3 * Eigen::Matrix3d::Identity();@c.Kd = 5e-4 * Eigen::Matrix3d::Identity();@ThesisCases*:Thesis*@-
 L1@cli@apps/magadcs/field_eval.hpp@Evaluator::evaluate (geocentric NED)@sign: X = +B_theta@e = field::elements_from_ned(-s.theta_T, s.phi_T, -s.r_T);@e = field::elements_from_ned(s.theta_T, s.phi_T, -s.r_T);@-@cli\.(single_point|json|frames|bad_line)
 TABLE
 }
