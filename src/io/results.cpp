@@ -22,6 +22,7 @@ namespace {
 constexpr double kRad2Deg = 180.0 / M_PI;
 
 // Shortest round-trip form (std::to_chars): the text reads back as the same double.
+// (format_round_trip's form, written in place: no string per number on the row's path)
 void put(std::string& o, double v) {
   char buf[32];  // 24 characters at most: "-2.2250738585072014e-308"
   buf[0] = ',';
@@ -47,11 +48,7 @@ const char* history_csv_header() {
 }
 
 void append_history_row(std::string& o, const sim::Sample& s) {
-  {
-    char buf[32];
-    const auto r = std::to_chars(buf, buf + sizeof buf, s.t_s);
-    o.append(buf, r.ptr);
-  }
+  o += format_round_trip(s.t_s);
   const Eigen::Vector4d q = s.q_bo.coeffs();
   for (int i = 0; i < 4; ++i) put(o, q[i]);
   put3(o, s.euler123_rad, kRad2Deg);
