@@ -21,7 +21,7 @@ namespace magadcs::sim::parts {
 
 class Drag {
  public:
-  // plates: the spacecraft's surface (validated by the caller); hp: the Harris-Priester model
+  // plates: the spacecraft's surface (env::Surface validates it); hp: the Harris-Priester model
   // (its bulge follows o.sun, which the Sunlight part sets), or empty for the exponential one.
   Drag(std::span<const env::Plate> plates, std::optional<env::HarrisPriester> hp, env::AtmosphereOptions exp_options)
       : surface_(plates), hp_(std::move(hp)), exp_options_(exp_options) {}
