@@ -4,6 +4,11 @@ set(thesis_table ${PROJECT_SOURCE_DIR}/data/thesis_table_b1.txt)
 set(wmm_json ${MAGADCS_GEOMAGNETISM_DIR}/data/wmm-2025.json)
 magadcs_embed_builtin(${builtin_cpp} ${thesis_table} ${wmm_json})
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${thesis_table} ${wmm_json})
+# the report script, compiled in: `magadcs run` writes it into its working folder and runs it, so an
+# installed magadcs reads nothing from the source tree
+include(${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake)
+set(report_cpp ${CMAKE_CURRENT_BINARY_DIR}/report_script.cpp)
+magadcs_embed_text(${report_cpp} kMakeReportPy ${PROJECT_SOURCE_DIR}/tools/report/make_report.py)
 
 configure_file(${PROJECT_SOURCE_DIR}/include/magadcs/version.hpp.in
                ${PROJECT_BINARY_DIR}/include/magadcs/version.hpp @ONLY)
@@ -54,9 +59,11 @@ add_library(magadcs
   io/scenario.cpp
   reproduce/thesis.cpp
   io/results.cpp
-  ${builtin_cpp})
+  ${builtin_cpp}
+  ${report_cpp})
 target_include_directories(magadcs
-  PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/include
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/field)
 # SLICOT (SB02OD, Riccati) is a static Fortran library: it needs LAPACK, BLAS and the Fortran runtime.
 find_library(MAGADCS_SLICOT_LIB NAMES slicot REQUIRED)
@@ -65,11 +72,12 @@ find_library(MAGADCS_GFORTRAN_LIB NAMES gfortran libgfortran.so.5 REQUIRED
              HINTS /usr/lib/gcc/x86_64-linux-gnu/12 /usr/lib/x86_64-linux-gnu)
 # NLopt's C++ API (Debian libnlopt-cxx-dev); its CMake package name clashes with the C library's.
 pkg_check_modules(NLOPT_CXX REQUIRED IMPORTED_TARGET nlopt_cxx)
-target_link_libraries(magadcs PUBLIC Eigen3::Eigen magadcs_options
-  PRIVATE PkgConfig::ERFA yaml-cpp Boost::headers nlohmann_json::nlohmann_json
+# The build's warnings, -march and sanitizers reach what links magadcs in this tree only; an
+# installed magadcs carries what its users' code must share (cmake/install.cmake). The
+# header-only dependencies are not needed by users of the static library.
+target_link_libraries(magadcs PUBLIC Eigen3::Eigen $<BUILD_INTERFACE:magadcs_options>
+  PRIVATE PkgConfig::ERFA yaml-cpp $<BUILD_INTERFACE:Boost::headers> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
           PkgConfig::NLOPT_CXX ${MAGADCS_SLICOT_LIB} ${LAPACK_LIBRARIES} ${MAGADCS_GFORTRAN_LIB})
 # -fno-math-errno: the library never reads errno, and with it set every std::sqrt carries a
 # compare and a branch to the libm call that would set it (the simulator's hot path has eight).
 target_compile_options(magadcs PRIVATE -fopenmp-simd -fno-math-errno)
-# where `magadcs run` finds the report script (tools/report/make_report.py)
-target_compile_definitions(magadcs PRIVATE MAGADCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -62,3 +62,14 @@ add_test(NAME long.hokiesat_30_days
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/long/long_run_test.py $<TARGET_FILE:magadcs_cli>
                  ${CMAKE_CURRENT_SOURCE_DIR}/long/hokiesat_30_days.yaml ${CMAKE_CURRENT_BINARY_DIR}/long_run)
 set_tests_properties(long.hokiesat_30_days PROPERTIES LABELS long TIMEOUT 900)
+
+# The installed package (tests/consumer/run_consumer_test.sh): `cmake --install` into a fresh
+# prefix, a project that find_package(magadcs)s it, and the installed programs run with the
+# source and build trees hidden. Not under the sanitizers: an installed archive built with
+# them would need their runtime in the consumer's link.
+if(NOT MAGADCS_SANITIZE AND NOT MAGADCS_FUZZ)
+  add_test(NAME install.consumer
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.sh ${PROJECT_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER})
+  set_tests_properties(install.consumer PROPERTIES LABELS install TIMEOUT 900 SKIP_RETURN_CODE 77)
+endif()

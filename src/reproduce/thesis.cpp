@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
+#include <utility>
 
 #include "magadcs/error.hpp"
 #include "magadcs/field/loaders.hpp"
@@ -23,6 +24,10 @@
 #include "magadcs/io/results.hpp"
 #include "magadcs/orbit/elements.hpp"
 #include "magadcs/version.hpp"
+
+namespace magadcs::builtin_text {
+extern const char* const kMakeReportPy;  // tools/report/make_report.py (cmake/embed_text.cmake)
+}  // namespace magadcs::builtin_text
 
 namespace magadcs::reproduce {
 namespace {
@@ -417,9 +422,18 @@ void write_csv(const std::filesystem::path& p, const sim::Result& r) {
   if (!f) throw Error(p.string() + ": write failed");
 }
 
-std::string report_script() {
-  if (const char* e = std::getenv("MAGADCS_REPORT_SCRIPT")) return e;
-  return std::string(MAGADCS_SOURCE_DIR) + "/tools/report/make_report.py";
+// The report script: MAGADCS_REPORT_SCRIPT names one to run instead (a developer editing it);
+// otherwise the copy compiled into the library (tools/report/make_report.py, see
+// cmake/embed_text.cmake) is written into the working folder `dir`, so nothing is read from
+// the source tree at run time. Returns the script's path and whether it is the built-in copy.
+std::pair<std::filesystem::path, bool> report_script(const std::filesystem::path& dir) {
+  if (const char* e = std::getenv("MAGADCS_REPORT_SCRIPT"); e != nullptr && *e != '\0') return {e, false};
+  const std::filesystem::path p = dir / "make_report.py";
+  std::ofstream f(p);
+  f << builtin_text::kMakeReportPy;
+  f.close();
+  if (!f) throw Error(p.string() + ": cannot write the report script");
+  return {p, true};
 }
 
 }  // namespace
@@ -574,9 +588,12 @@ void write_report(const std::string& dir, const std::vector<CaseRun>& runs, cons
     }
     // the script by posix_spawn with its arguments as they are (a title or path with quotes or
     // spaces reaches it unchanged; no shell)
-    const int rc = run_process({"/usr/bin/python3", report_script(), tmp.string(), "--title", title});
+    const auto [script, builtin] = report_script(tmp);
+    const int rc = run_process({"/usr/bin/python3", script.string(), tmp.string(), "--title", title});
     if (rc != 0 || !fs::exists(tmp / "report.html"))
-      throw Error("the report script failed (" + report_script() + ", exit status " + std::to_string(rc) + ")");
+      throw Error("the report script failed (" + (builtin ? std::string("built-in make_report.py") : script.string()) +
+                  ", exit status " + std::to_string(rc) + ")");
+    if (builtin) fs::remove(script);
     // replace DIR in one rename (an existing DIR is moved aside first and removed after)
     fs::path old;
     if (fs::exists(out)) {
