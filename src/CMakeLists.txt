@@ -42,6 +42,7 @@ add_library(magadcs
   control/bdot.cpp
   control/modes.cpp
   control/pd.cpp
+  determination/wahba.cpp
   design/riccati.cpp
   design/periodic_riccati.cpp
   design/linear_model.cpp
