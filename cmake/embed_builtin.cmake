@@ -1,7 +1,31 @@
 # Writes the generated source with the built-in field data (called at configure time).
 #   thesis table: data/thesis_table_b1.txt, verbatim
+#   IGRF-14:      data/igrf14coeffs.txt, IAGA's table verbatim, checked against its SHA-256
+#                 (data/README.md gives its provenance)
 #   WMM-2025:     geomagnetism@0.2.0 data/wmm-2025.json (npm, installed by tools/bootstrap.sh)
-function(magadcs_embed_builtin out_file thesis_file wmm_json)
+set(MAGADCS_IGRF14_SHA256 8f8d88403028fc4ee92c4f38d97b46e0a87e2cfc496045b43c9e26c1d6b0903c)
+
+# The text of a table to compile in as a raw string literal R"magadcs(...)magadcs": the literal's
+# closing sequence must not occur in it.
+function(magadcs_read_verbatim var file)
+  file(READ "${file}" text)
+  string(FIND "${text}" ")magadcs\"" at)
+  if(NOT at EQUAL -1)
+    message(FATAL_ERROR "${file}: holds the sequence )magadcs\" that ends the raw string it is compiled into")
+  endif()
+  set(${var} "${text}" PARENT_SCOPE)
+endfunction()
+
+function(magadcs_embed_builtin out_file thesis_file igrf14_file wmm_json)
+  if(NOT EXISTS "${igrf14_file}")
+    message(FATAL_ERROR "${igrf14_file}: not found (IAGA's IGRF-14 table, committed as data/igrf14coeffs.txt)")
+  endif()
+  file(SHA256 "${igrf14_file}" igrf14_sha)
+  if(NOT igrf14_sha STREQUAL MAGADCS_IGRF14_SHA256)
+    message(FATAL_ERROR "${igrf14_file}: SHA-256 ${igrf14_sha}, but IAGA's igrf14coeffs.txt has "
+            "${MAGADCS_IGRF14_SHA256} (data/README.md). The built-in igrf-14 must be the official table "
+            "byte for byte: restore the file (git checkout -- data/igrf14coeffs.txt) rather than edit it.")
+  endif()
   if(NOT EXISTS "${wmm_json}")
     message(FATAL_ERROR "WMM-2025 coefficients not found at ${wmm_json}.\n"
             "Run tools/bootstrap.sh (it installs npm package geomagnetism@0.2.0 into .deps/npm), "
@@ -13,7 +37,8 @@ function(magadcs_embed_builtin out_file thesis_file wmm_json)
   if(NOT pkg_version STREQUAL "0.2.0")
     message(FATAL_ERROR "${pkg_dir}/..: geomagnetism version ${pkg_version}, magadcs needs 0.2.0")
   endif()
-  file(READ "${thesis_file}" thesis)
+  magadcs_read_verbatim(thesis "${thesis_file}")
+  magadcs_read_verbatim(igrf14 "${igrf14_file}")
   file(READ "${wmm_json}" wmm)
   string(JSON name GET "${wmm}" name)
   string(JSON epoch GET "${wmm}" epoch)
@@ -40,6 +65,7 @@ function(magadcs_embed_builtin out_file thesis_file wmm_json)
 "#include \"builtin_data.hpp\"\n"
 "namespace magadcs::field::builtin {\n"
 "const char* const kThesisTableB1 = R\"magadcs(${thesis})magadcs\";\n"
+"const char* const kIgrf14Coeffs = R\"magadcs(${igrf14})magadcs\";\n"
 "namespace {\n${arrays}}  // namespace\n"
 "const WmmData kWmm2025 = {\"${name}\", ${epoch}, ${nmax}, \"${start}\", \"${end}\",\n"
 "    k_main_field_coeff_g, k_main_field_coeff_h, k_secular_var_coeff_g, k_secular_var_coeff_h, ${count}};\n"

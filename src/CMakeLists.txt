@@ -1,9 +1,10 @@
 include(${PROJECT_SOURCE_DIR}/cmake/embed_builtin.cmake)
 set(builtin_cpp ${CMAKE_CURRENT_BINARY_DIR}/builtin_data.cpp)
 set(thesis_table ${PROJECT_SOURCE_DIR}/data/thesis_table_b1.txt)
+set(igrf14_table ${PROJECT_SOURCE_DIR}/data/igrf14coeffs.txt)
 set(wmm_json ${MAGADCS_GEOMAGNETISM_DIR}/data/wmm-2025.json)
-magadcs_embed_builtin(${builtin_cpp} ${thesis_table} ${wmm_json})
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${thesis_table} ${wmm_json})
+magadcs_embed_builtin(${builtin_cpp} ${thesis_table} ${igrf14_table} ${wmm_json})
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${thesis_table} ${igrf14_table} ${wmm_json})
 
 configure_file(${PROJECT_SOURCE_DIR}/include/magadcs/version.hpp.in
                ${PROJECT_BINARY_DIR}/include/magadcs/version.hpp @ONLY)

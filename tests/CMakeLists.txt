@@ -51,6 +51,14 @@ target_compile_definitions(magadcs_tests PRIVATE
   MAGADCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(magadcs_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
+# The configure step's SHA-256 check of the built-in IGRF-14 table (cmake/embed_builtin.cmake)
+# rejects an edited copy, with a message naming the file and the hash it wants.
+add_test(NAME field.embed_rejects_edited_table
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/embed_sha
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/field/embed_sha_test.cmake)
+set_tests_properties(field.embed_rejects_edited_table PROPERTIES PASS_REGULAR_EXPRESSION
+  "igrf14coeffs.txt: SHA-256[\n ]+[0-9a-f]+, but[\n ]+IAGA's igrf14coeffs.txt has[\n ]+8f8d88403028fc4ee92c4f38d97b46e0a87e2cfc496045b43c9e26c1d6b0903c")
+
 add_subdirectory(cli)
 add_subdirectory(report)
 

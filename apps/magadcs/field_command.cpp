@@ -26,8 +26,9 @@ std::function<int()> add_field_command(CLI::App& app) {
       "geocentric input, as the official IGRF software); spherical = B_r, B_theta, B_phi;\n"
       "ecef; eci (rotated by Greenwich mean sidereal time of the date).");
   sub->add_option("--model", args->model,
-                  "Built-in model (thesis-b1: 1900-2005, wmm-2025: 2024-11-13 to 2029-11-13) or the path "
-                  "of an IGRF table, SHC or WMM .COF file. Default: the built-in covering the date");
+                  "Built-in model (igrf-14: 1900-2030, wmm-2025: 2024-11-13 to 2029-11-13, thesis-b1: "
+                  "1900-2005) or the path of an IGRF table, SHC or WMM .COF file. Default: wmm-2025 in its "
+                  "span, igrf-14 elsewhere");
   sub->add_option("--degree", args->degree, "Truncate at this degree (1 = tilted dipole, 2 = quadrupole)")
       ->check(CLI::Range(1, 100000));
   sub->add_option("--lat", args->lat_deg, "Geodetic latitude [deg]");

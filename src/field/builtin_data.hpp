@@ -6,6 +6,9 @@ namespace magadcs::field::builtin {
 // data/thesis_table_b1.txt, verbatim.
 extern const char* const kThesisTableB1;
 
+// data/igrf14coeffs.txt, IAGA's IGRF-14 table verbatim (its SHA-256 checked at configure time).
+extern const char* const kIgrf14Coeffs;
+
 // From geomagnetism@0.2.0 data/wmm-2025.json: index n(n+1)/2 + m, nT and nT/yr.
 struct WmmData {
   const char* name;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <map>
 #include <sstream>
 #include <string_view>
@@ -326,14 +327,33 @@ std::vector<BuiltinInfo> builtin_models() {
       {"wmm-2025", "World Magnetic Model 2025 (degree 12), from npm geomagnetism@0.2.0",
        Epoch::parse(std::string(w.start_date).substr(0, 10)).decimal_year(),
        Epoch::parse(std::string(w.end_date).substr(0, 10)).decimal_year()},
+      {"igrf-14",
+       "IGRF-14: IAGA's table igrf14coeffs.txt, IGRF/DGRF 1900-2025 (degree 13 from 2000) with SV to 2030",
+       1900.0, 2030.0},
   };
 }
+
+namespace {
+
+BuiltinInfo builtin_info(const std::string& name) {
+  for (auto& b : builtin_models())
+    if (b.name == name) return b;
+  throw Error("internal: no built-in model named " + name);
+}
+
+}  // namespace
 
 FieldModel builtin_model(const std::string& name) {
   if (name == "thesis-b1") {
     std::istringstream in(builtin::kThesisTableB1);
     ModelSpec spec = read_igrf_table(in, "built-in thesis-b1 (data/thesis_table_b1.txt)");
     spec.name = "thesis-b1";
+    return FieldModel(std::move(spec));
+  }
+  if (name == "igrf-14") {
+    std::istringstream in(builtin::kIgrf14Coeffs);
+    ModelSpec spec = read_igrf_table(in, "built-in igrf-14 (data/igrf14coeffs.txt)");
+    spec.name = "igrf-14";
     return FieldModel(std::move(spec));
   }
   if (name == "wmm-2025") {
@@ -352,7 +372,7 @@ FieldModel builtin_model(const std::string& name) {
     }
     spec.epochs.push_back(std::move(main));
     spec.secular_variation = std::move(sv);
-    const auto info = builtin_models()[1];
+    const auto info = builtin_info("wmm-2025");
     spec.valid_from_year = info.valid_from_year;
     spec.valid_to_year = info.valid_to_year;
     spec.max_radius_m = 6378137.0 + 850e3;  // the WMM's stated height range: -1 to 850 km
@@ -377,16 +397,19 @@ FieldModel load_model(const std::string& name_or_path) {
 }
 
 std::string default_model_name(double year) {
-  for (const auto& b : builtin_models()) {
+  // WMM-2025 in its span, IGRF-14 in the rest of its own; thesis-b1 only when named.
+  const BuiltinInfo wmm = builtin_info("wmm-2025");
+  const BuiltinInfo igrf = builtin_info("igrf-14");
+  for (const auto& b : {wmm, igrf}) {
     if (year >= b.valid_from_year && year <= b.valid_to_year) return b.name;
   }
   std::string spans;
-  for (const auto& b : builtin_models()) {
+  for (const auto& b : {igrf, wmm}) {
     spans += (spans.empty() ? "" : ", ") + b.name + " " + format_fixed(b.valid_from_year, 2) + "-" +
              format_fixed(b.valid_to_year, 2);
   }
   throw Error("no built-in field model covers " + format_fixed(year, 3) + " (" + spans +
-              "): name a coefficient file, e.g. IAGA's igrf14coeffs.txt");
+              "): name a coefficient file that does (an IGRF table, SHC or WMM .COF file)");
 }
 
 }  // namespace magadcs::field

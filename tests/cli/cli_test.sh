@@ -102,8 +102,37 @@ bad_point)
   [ "$(rc)" = 2 ] || fail "exit $(rc)"; has err 'lat_deg 95'
   run field --r-km 3000 --colat 10 --lon 0 --year 2026
   [ "$(rc)" = 2 ] || fail "exit $(rc)"; has err "inside the Earth's core"
-  run field --lat 10 --lon 0 --alt-km 0 --year 2015
-  [ "$(rc)" = 2 ] || fail "exit $(rc)"; has err 'no built-in field model covers 2015' ;;
+  # past 2030 no built-in applies (WMM-2025 ends 2029-11-13, IGRF-14 2030.0): an error asking for a file
+  run field --lat 10 --lon 0 --alt-km 0 --year 2031
+  [ "$(rc)" = 2 ] || fail "exit $(rc)"; has err '^error: no built-in field model covers 2031.000 (igrf-14 1900.00-2030.00, wmm-2025 2024.87-2029.87): name a coefficient file' ;;
+field_default_igrf14)
+  # 2005 to 2024-11 had no built-in model (the command failed); IGRF-14 is the default there now,
+  # and outside WMM-2025's span in general: the same numbers as naming it, on every line
+  run field --lat 37.23 --lon -80.42 --alt-km 500 --date 2015-01-01
+  [ "$(rc)" = 0 ] || fail "exit $(rc)"
+  has out '^year,X_nT,Y_nT,Z_nT,H_nT,F_nT,I_deg,D_deg$'
+  has out '^2015.000000,'
+  cp "$tmp/out" "$tmp/default.csv"
+  run field --model igrf-14 --lat 37.23 --lon -80.42 --alt-km 500 --date 2015-01-01
+  [ "$(rc)" = 0 ] || fail "exit $(rc)"; cmp -s "$tmp/out" "$tmp/default.csv" || fail "default differs from --model igrf-14"
+  run_in 'lat_deg,lon_deg,alt_km,date\n10,20,400,1999-07-27T02:51:34.6\n10,20,400,2015-01-01\n10,20,400,2026-01-01\n10,20,400,2029-12-01\n' field
+  [ "$(rc)" = 0 ] || fail "exit $(rc)"; cp "$tmp/out" "$tmp/default.csv"
+  for m in igrf-14 wmm-2025; do
+    run_in 'lat_deg,lon_deg,alt_km,date\n10,20,400,1999-07-27T02:51:34.6\n10,20,400,2015-01-01\n10,20,400,2026-01-01\n10,20,400,2029-12-01\n' field --model $m --extrapolate
+    cp "$tmp/out" "$tmp/$m.csv"
+  done
+  sed -n 1,3p "$tmp/igrf-14.csv" >"$tmp/want.csv"; sed -n 4p "$tmp/wmm-2025.csv" >>"$tmp/want.csv"; sed -n 5p "$tmp/igrf-14.csv" >>"$tmp/want.csv"
+  cmp -s "$tmp/default.csv" "$tmp/want.csv" || { diff "$tmp/default.csv" "$tmp/want.csv"; fail "default per line: igrf-14, igrf-14, wmm-2025, igrf-14"; }
+  # a user file still overrides: a degree-1 table of IGRF-14's own 2015 and 2020 dipole gives the
+  # truncated field, not the default's full degree 13
+  printf '# dipole of IGRF-14\ng/h n m 2015.0 2020.0\ng 1 0 -29441.46 -29403.41\ng 1 1 -1501.77 -1451.37\nh 1 1 4795.99 4653.35\n' >"$tmp/dipole.txt"
+  run field --model "$tmp/dipole.txt" --lat 37.23 --lon -80.42 --alt-km 500 --date 2015-01-01
+  [ "$(rc)" = 0 ] || fail "exit $(rc)"; cp "$tmp/out" "$tmp/user.csv"
+  run field --model igrf-14 --degree 1 --lat 37.23 --lon -80.42 --alt-km 500 --date 2015-01-01
+  cmp -s "$tmp/out" "$tmp/user.csv" || fail "the user file did not give IGRF-14's dipole"
+  cmp -s "$tmp/user.csv" "$tmp/default.csv" && fail "the user file gave the default's field"
+  run field --model "$tmp/dipole.txt" --lat 37.23 --lon -80.42 --alt-km 500 --date 2014-01-01
+  [ "$(rc)" = 2 ] || fail "exit $(rc), want 2 (the user file starts 2015)"; has err 'field model dipole: year 2014.0000 is outside its valid span 2015.0000 to 2020.0000' ;;
 frames)
   # ECEF: NOAA's WMM-2025 test values (north, east, down on the WGS84 ellipsoid at geodetic
   # latitude and longitude) turned into Earth-fixed axes here with the textbook rotation; ECI:

@@ -341,16 +341,36 @@ TEST(ThesisTable, TranscriptionMatchesOfficialTable) {
   EXPECT_EQ(y2000.h_nm(1, 1), 5186.0);
 }
 
+// WMM-2025 in its span, IGRF-14 in the rest of 1900.0-2030.0 (both ends of both spans included),
+// an error naming what to give outside; thesis-b1 only by name (the thesis's scenarios name it).
 TEST(Builtins, DefaultModelByDate) {
-  EXPECT_EQ(default_model_name(1999.57), "thesis-b1");
-  EXPECT_EQ(default_model_name(2026.0), "wmm-2025");
-  test::expect_error([&] { default_model_name(2015.0); }, "no built-in field model covers 2015.000");
   const FieldModel w = builtin_model("wmm-2025");
   EXPECT_EQ(w.degree(), 12);
   EXPECT_NEAR(w.valid_from_year(), 2024.0 + 317.0 / 366.0, 1e-9);  // 2024-11-13
   EXPECT_NEAR(w.valid_to_year(), 2029.0 + 316.0 / 365.0, 1e-9);    // 2029-11-13
+  const FieldModel g = builtin_model("igrf-14");
+  EXPECT_EQ(g.degree(), 13);
+  EXPECT_EQ(g.valid_from_year(), 1900.0);
+  EXPECT_EQ(g.valid_to_year(), 2030.0);
+  EXPECT_EQ(default_model_name(1900.0), "igrf-14");
+  EXPECT_EQ(default_model_name(1999.57), "igrf-14");  // the thesis's epoch: no longer thesis-b1
+  EXPECT_EQ(default_model_name(2005.5), "igrf-14");   // past thesis-b1's span
+  EXPECT_EQ(default_model_name(2015.0), "igrf-14");
+  const double eps = 1e-9;  // a decimal year of 30 ms: either side of a span's end
+  EXPECT_EQ(default_model_name(w.valid_from_year() - eps), "igrf-14");
+  EXPECT_EQ(default_model_name(w.valid_from_year()), "wmm-2025");
+  EXPECT_EQ(default_model_name(2026.0), "wmm-2025");
+  EXPECT_EQ(default_model_name(w.valid_to_year()), "wmm-2025");
+  EXPECT_EQ(default_model_name(w.valid_to_year() + eps), "igrf-14");
+  EXPECT_EQ(default_model_name(2030.0), "igrf-14");
+  for (const double year : {2030.0 + eps, 2031.0, 1900.0 - eps, 1850.0}) {
+    test::expect_error([&] { default_model_name(year); },
+                       {"no built-in field model covers ", "igrf-14 1900.00-2030.00, wmm-2025 2024.87-2029.87",
+                        "name a coefficient file"});
+  }
+  test::expect_error([&] { default_model_name(2031.0); }, "covers 2031.000");
   test::expect_error([&] { builtin_model("igrf-99"); },
-                     {"unknown field model 'igrf-99'", "built-in models are thesis-b1, wmm-2025"});
+                     {"unknown field model 'igrf-99'", "built-in models are thesis-b1, wmm-2025, igrf-14"});
   test::expect_error([&] { load_model("no-such-model"); }, "unknown field model 'no-such-model'");
 }
 

@@ -435,8 +435,13 @@ TEST(Scenario, DefaultModelOnlyWhereNoneIsNamed) {
   const LoadedScenario ls =
       parse_scenario(in_2015("  model: thesis-b1", "  model: thesis-b1\n  extrapolate: true"), "s.yaml");
   EXPECT_EQ(ls.scenario.field.model->name(), "thesis-b1");
-  expect_scenario_error(in_2015("field:\n  model: thesis-b1\n", ""), 2, "field.model",
-                        "not given, and no built-in field model covers 2015.16");
+  // none named: the default, IGRF-14 (WMM-2025 does not reach back to 2015)
+  const LoadedScenario dflt = parse_scenario(in_2015("field:\n  model: thesis-b1\n", ""), "s.yaml");
+  EXPECT_EQ(dflt.scenario.field.model->name(), "igrf-14");
+  // and where no built-in applies, the error asks for a file, at the epoch's line
+  std::string t2031 = edit("epoch: 1999-07-27T02:51:34.6", "epoch: 2031-03-01T00:00:00");
+  t2031.replace(t2031.find("field:\n  model: thesis-b1\n"), 26, "");
+  expect_scenario_error(t2031, 2, "field.model", "not given, and no built-in field model covers 2031.16");
   expect_scenario_error(edit("  model: thesis-b1", "  model: ''"), 8, "field.model", "is empty");
 }
 

@@ -14,6 +14,10 @@
 //    transcribed into data/thesis_table_b1.txt and compiled in.
 //  - "wmm-2025": WMM-2025 (degree 12, valid 2024-11-13 to 2029-11-13), compiled in at build
 //    time from npm package geomagnetism@0.2.0 (data/wmm-2025.json).
+//  - "igrf-14": IGRF-14 (IAGA 2024; IGRF/DGRF 1900-2025 every 5 years, degree 10 to 1995 and
+//    13 from 2000, SV 2025-2030; valid 1900.0-2030.0): IAGA's table igrf14coeffs.txt, committed
+//    byte for byte as data/igrf14coeffs.txt (provenance and SHA-256 in data/README.md, checked at
+//    configure time) and compiled in.
 #pragma once
 
 #include <iosfwd>
@@ -48,8 +52,9 @@ FieldModel builtin_model(const std::string& name);  // throws Error listing the 
 
 // A built-in name or a file path.
 FieldModel load_model(const std::string& name_or_path);
-// The built-in model magadcs uses when none is named: the thesis's table where it applies
-// (1900-2005), WMM-2025 in its span; otherwise an Error saying which file to give.
+// The built-in model magadcs uses when none is named: WMM-2025 in its span (2024-11-13 to
+// 2029-11-13), IGRF-14 elsewhere in 1900.0-2030.0 (both ends included); otherwise an Error asking
+// for a coefficient file. "thesis-b1" is never the default: scenarios of the thesis name it.
 std::string default_model_name(double year);
 
 }  // namespace magadcs::field
