@@ -67,6 +67,7 @@ find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Odeint
 
 add_subdirectory(src)
 add_subdirectory(apps/magadcs)
+add_subdirectory(man)
 add_subdirectory(examples)
 if(MAGADCS_BUILD_TESTS)
   enable_testing()

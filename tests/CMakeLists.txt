@@ -60,6 +60,7 @@ set_tests_properties(field.embed_rejects_edited_table PROPERTIES PASS_REGULAR_EX
   "igrf14coeffs.txt: SHA-256[\n ]+[0-9a-f]+, but[\n ]+IAGA's igrf14coeffs.txt has[\n ]+8f8d88403028fc4ee92c4f38d97b46e0a87e2cfc496045b43c9e26c1d6b0903c")
 
 add_subdirectory(cli)
+add_subdirectory(man)
 add_subdirectory(report)
 
 # The long run (tests/long/long_run_test.py): 30 days of HokieSat with every disturbance, the

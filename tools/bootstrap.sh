@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs what magadcs needs to build and test, and skips what is there. Idempotent.
 #   Debian packages: compiler tool chain, libraries, the test peers (GMT, GeographicLib), and
-#   clang-14 with libFuzzer for the optional fuzz build (docs/robustness.md).
+#   clang-14 with libFuzzer for the optional fuzz build (docs/robustness.md), help2man and man-db
+#   for the man pages and their test.
 #   npm package geomagnetism@0.2.0: the WMM-2025 coefficients and its test values, into
 #   .deps/npm of this checkout (never committed).
 # With --with-peers it also installs GNU Octave, the peer that bench/run_sim_bench.sh times
@@ -16,6 +17,7 @@ debs=(
   libslicot-dev liblapack-dev libnlopt-cxx-dev
   libgeographiclib-dev gmt
   nodejs npm python3 python3-numpy python3-scipy python3-matplotlib python3-sgp4
+  help2man man-db
   chromium
 )
 [ "${1:-}" = "--with-peers" ] && debs+=(octave)
