@@ -37,9 +37,11 @@ if [ "$sub" != - ]; then
     for n in $nested; do
       "$help2man" --no-info --version-string="$page-$n $version" --help-option="$sub $n --help" \
         --output="$tmp/nested" "$bin"
-      printf '.SS "magadcs %s %s"\n' "$sub" "$n" >>"$tmp/include"
-      sed -n '/^\.SH DESCRIPTION$/,/^\.SH OPTIONS$/{/^\.SH/d;p;}' "$tmp/nested" >>"$tmp/include"
-      sed -n '/^\.SH OPTIONS$/,/^\.SH/{/^\.SH/d;p;}' "$tmp/nested" >>"$tmp/include"
+      {
+        printf '.SS "magadcs %s %s"\n' "$sub" "$n"
+        sed -n '/^\.SH DESCRIPTION$/,/^\.SH OPTIONS$/{/^\.SH/d;p;}' "$tmp/nested"
+        sed -n '/^\.SH OPTIONS$/,/^\.SH/{/^\.SH/d;p;}' "$tmp/nested"
+      } >>"$tmp/include"
     done
   fi
 fi

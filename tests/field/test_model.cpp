@@ -365,8 +365,8 @@ TEST(Builtins, DefaultModelByDate) {
   EXPECT_EQ(default_model_name(2030.0), "igrf-14");
   for (const double year : {2030.0 + eps, 2031.0, 1900.0 - eps, 1850.0}) {
     test::expect_error([&] { default_model_name(year); },
-                       {"no built-in field model covers ", "igrf-14 1900.00-2030.00, wmm-2025 2024.87-2029.87",
-                        "name a coefficient file"});
+                       {"no built-in field model covers ",
+                        "igrf-14 1900.00-2030.00, wmm-2025 2024.87-2029.87", "name a coefficient file"});
   }
   test::expect_error([&] { default_model_name(2031.0); }, "covers 2031.000");
   test::expect_error([&] { builtin_model("igrf-99"); },
