@@ -68,6 +68,7 @@ find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Odeint
 
 add_subdirectory(src)
 add_subdirectory(apps/magadcs)
+add_subdirectory(man)
 add_subdirectory(examples)
 include(cmake/install.cmake)
 if(MAGADCS_BUILD_TESTS)

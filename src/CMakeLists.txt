@@ -1,9 +1,10 @@
 include(${PROJECT_SOURCE_DIR}/cmake/embed_builtin.cmake)
 set(builtin_cpp ${CMAKE_CURRENT_BINARY_DIR}/builtin_data.cpp)
 set(thesis_table ${PROJECT_SOURCE_DIR}/data/thesis_table_b1.txt)
+set(igrf14_table ${PROJECT_SOURCE_DIR}/data/igrf14coeffs.txt)
 set(wmm_json ${MAGADCS_GEOMAGNETISM_DIR}/data/wmm-2025.json)
-magadcs_embed_builtin(${builtin_cpp} ${thesis_table} ${wmm_json})
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${thesis_table} ${wmm_json})
+magadcs_embed_builtin(${builtin_cpp} ${thesis_table} ${igrf14_table} ${wmm_json})
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${thesis_table} ${igrf14_table} ${wmm_json})
 # the report script, compiled in: `magadcs run` writes it into its working folder and runs it, so an
 # installed magadcs reads nothing from the source tree
 include(${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake)
