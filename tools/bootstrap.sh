@@ -16,6 +16,7 @@ debs=(
   libslicot-dev liblapack-dev libnlopt-cxx-dev
   libgeographiclib-dev gmt
   nodejs npm python3 python3-numpy python3-scipy python3-matplotlib python3-sgp4
+  python3-dev pybind11-dev python3-pybind11 python3-pytest python3-pandas
   chromium
 )
 [ "${1:-}" = "--with-peers" ] && debs+=(octave)

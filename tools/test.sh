@@ -20,8 +20,9 @@ phase "Release tests"
 
 echo "== ASan + UBSan build"
 # -O1 -g1: the sanitizers' checks at a third less compile time than -O2 -g (line tables are
-# what their stack traces need)
-cmake -S "$root" -B "$root/build/asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMAGADCS_SANITIZE=ON -DMAGADCS_BUILD_TESTS=ON \
+# what their stack traces need). No Python module here: an extension under ASan needs the
+# sanitizer runtime preloaded into the interpreter; the Release phase runs its pytest suite.
+cmake -S "$root" -B "$root/build/asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMAGADCS_SANITIZE=ON -DMAGADCS_BUILD_TESTS=ON -DMAGADCS_PYTHON=OFF \
       -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DMAGADCS_BUILD_BENCH=OFF >/dev/null
 cmake --build "$root/build/asan" -j "$jobs"
 phase "ASan + UBSan build"
