@@ -54,13 +54,24 @@ orbit::Sgp4Options sgp4_options(const std::string& gravity, const std::string& o
   return o;
 }
 
-// Quaternions: (4,) or (N, 4) arrays [q1 q2 q3 q4], scalar last.
-std::span<const Eigen::Vector4d> quaternions(const Array& q, const char* name) {
-  static_assert(sizeof(Eigen::Vector4d) == 4 * sizeof(double));
-  if (q.ndim() != 2 || q.shape(1) != 4)
-    throw Error(std::string(name) + ": expected an array of shape (N, 4), got shape " + shape_text(q));
-  return {reinterpret_cast<const Eigen::Vector4d*>(q.data()), static_cast<std::size_t>(q.shape(0))};
-}
+// Quaternions: (N, 4) arrays [q1 q2 q3 q4], scalar last, copied out one by one (an
+// Eigen::Vector4d may be loaded with aligned instructions; numpy's rows need not be aligned).
+class Quaternions {
+ public:
+  Quaternions(const Array& q, const char* name) : a_(q) {
+    if (q.ndim() != 2 || q.shape(1) != 4)
+      throw Error(std::string(name) + ": expected an array of shape (N, 4), got shape " + shape_text(q));
+  }
+  [[nodiscard]] std::size_t size() const { return static_cast<std::size_t>(a_.shape(0)); }
+  Eigen::Vector4d operator[](std::size_t i) const {
+    const double* p = a_.data() + 4 * i;
+    return {p[0], p[1], p[2], p[3]};
+  }
+
+ private:
+  const Array& a_;
+};
+Quaternions quaternions(const Array& q, const char* name) { return {q, name}; }
 
 Array matrices(std::size_t n) { return Array({static_cast<py::ssize_t>(n), py::ssize_t{3}, py::ssize_t{3}}); }
 void put_matrix(Array& a, std::size_t i, const Eigen::Matrix3d& R) {
