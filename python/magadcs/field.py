@@ -56,6 +56,14 @@ class MagneticElements:
         return np.stack([self.X_T, self.Y_T, self.Z_T], axis=-1)
 
 
+def _broadcast(names: str, *values: Any) -> List[np.ndarray]:
+    try:
+        return np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in values))
+    except ValueError:
+        shapes = ", ".join(str(np.shape(v)) for v in values)
+        raise _core.Error(f"{names}: shapes {shapes} do not broadcast together") from None
+
+
 def _points(a: Any, name: str) -> Tuple[np.ndarray, Tuple[int, ...]]:
     arr = np.ascontiguousarray(a, dtype=float)
     if arr.ndim == 0 or arr.shape[-1] != 3:
@@ -150,7 +158,7 @@ class Model:
         ellipsoid: "wgs84" (default) or "igrf" (the official IGRF Fortran code's). The same call
         as ``magadcs field --frame ned`` on a geodetic point (FieldModel::geodetic).
         """
-        lat, lon, alt, yr = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (lat_deg, lon_deg, alt_m, year)))
+        lat, lon, alt, yr = _broadcast("lat_deg, lon_deg, alt_m, year", lat_deg, lon_deg, alt_m, year)
         shape = lat.shape
         flat = [np.ascontiguousarray(v).reshape(-1) for v in (lat, lon, alt)]
         y = np.ascontiguousarray(yr).reshape(-1)
@@ -168,7 +176,7 @@ class Model:
         longitude [deg]. B_r outward, B_theta south, B_phi east (thesis eq. 2.30); the local
         geocentric north/east/down of the official IGRF software is (-B_theta, B_phi, -B_r).
         """
-        r, co, lon, yr = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (r_m, colat_deg, lon_deg, year)))
+        r, co, lon, yr = _broadcast("r_m, colat_deg, lon_deg, year", r_m, colat_deg, lon_deg, year)
         shape = r.shape
         flat = [np.ascontiguousarray(v).reshape(-1) for v in (r, co, lon, yr)]
         out = self._m.spherical(flat[0], flat[1], flat[2], flat[3], degree, extrapolate)
@@ -177,7 +185,7 @@ class Model:
 
 def geodetic_to_ecef(lat_deg: ArrayLike, lon_deg: ArrayLike, alt_m: ArrayLike, *, ellipsoid: str = "wgs84") -> np.ndarray:
     """ECEF position [m], shape (..., 3), of geodetic points (degrees, metres)."""
-    lat, lon, alt = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (lat_deg, lon_deg, alt_m)))
+    lat, lon, alt = _broadcast("lat_deg, lon_deg, alt_m", lat_deg, lon_deg, alt_m)
     shape = lat.shape
     flat = [np.ascontiguousarray(v).reshape(-1) for v in (lat, lon, alt)]
     return _f.geodetic_to_ecef(flat[0], flat[1], flat[2], ellipsoid).reshape(shape + (3,))

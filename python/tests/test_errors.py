@@ -106,3 +106,27 @@ def test_run_and_argument_errors():
         magadcs.attitude.normalized([0, 0, 0, 0])
     with pytest.raises(TypeError):
         magadcs.simulate(42)
+
+
+def test_array_shape_errors():
+    m = magadcs.field.Model("wmm-2025")
+    with pytest.raises(magadcs.Error, match=r"lat_deg, lon_deg, alt_m, year: shapes \(2,\), \(3,\), \(\), \(\) do not"):
+        m.ned([1, 2], [1, 2, 3], 0, 2026.0)
+    with pytest.raises(magadcs.Error, match=r"theta_g_rad: expected one value or one per point \(3\)"):
+        m.eci(np.full((3, 3), 7e6), 2026.0, [1.0, 2.0])
+    with pytest.raises(magadcs.Error, match=r"r_teme_m: expected shape \(3,\), got shape \(2,\)"):
+        magadcs.orbit.teme_to_eci([1, 2], [1, 2, 3], magadcs.Epoch())
+    with pytest.raises(magadcs.Error, match="a and b: different numbers of quaternions"):
+        magadcs.attitude.multiply(np.ones((2, 4)), np.ones((3, 4)))
+    assert m.ecef(np.zeros((0, 3)), 2026.0).shape == (0, 3)
+
+
+def test_orbit_errors():
+    with pytest.raises(magadcs.Error, match="a_m = -1 m is not positive"):
+        magadcs.orbit.KeplerOrbit(magadcs.orbit.Elements(a_m=-1, e=0, i_rad=0))
+    with pytest.raises(magadcs.Error, match="solve_kepler: e = 2 is outside 0 <= e < 1"):
+        magadcs.orbit.solve_kepler(1.0, 2.0)
+    with pytest.raises(magadcs.Error, match="^TLE:1: line length"):
+        magadcs.orbit.parse_tle("x", "y")
+    with pytest.raises(magadcs.Error, match="invalid UTC date 'garbage'"):
+        magadcs.Epoch.parse("garbage")
