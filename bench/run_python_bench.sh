@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Runs bench_python (the Python module's batch field call and simulate beside their C++ peers,
+# docs/PERFORMANCE.md, "The Python module") and prints the times and the ratios, all from the
+# same run.
+#
+# Usage: bench/run_python_bench.sh [BUILD_DIR] [benchmark options...]
+#        (default BUILD_DIR: build/release, then build; needs the module built there,
+#        -DMAGADCS_PYTHON=ON, and /usr/bin/python3 with python3-numpy)
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+root=$(dirname "$here")
+build=${1:-}
+[[ $# -gt 0 ]] && shift
+if [[ -z $build ]]; then
+  for d in "$root/build/release" "$root/build"; do
+    [[ -x $d/bench/bench_python ]] && { build=$d; break; }
+  done
+fi
+[[ -n $build && -x $build/bench/bench_python ]] || { echo "run_python_bench.sh: build bench_python first" >&2; exit 2; }
+json=${BENCH_JSON:-$(mktemp "${TMPDIR:-/tmp}/bench_python.XXXXXX.json")}
+[[ -n ${BENCH_JSON:-} ]] || trap 'rm -f "$json"' EXIT
+"$build/bench/bench_python" --benchmark_out="$json" --benchmark_out_format=json "$@"
+/usr/bin/python3 - "$json" <<'PY'
+import json, sys
+doc = json.load(open(sys.argv[1]))
+scale = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
+t, bad = {}, 0
+for x in doc["benchmarks"]:
+    if x.get("error_occurred"):
+        bad += 1
+        print(f"SKIPPED {x['name']}: {x.get('error_message')}")
+        continue
+    t[x["name"].split("/")[0]] = x["real_time"] * scale[x["time_unit"]]
+def ratio(a, b, goal):
+    if a in t and b in t:
+        r = t[a] / t[b]
+        print(f"{a:28s} {t[a]*1e3:10.3f} ms / {b:24s} {t[b]*1e3:10.3f} ms = {r:6.3f}  (goal <= {goal})"
+              f"  {'met' if r <= goal else 'NOT met'}")
+ratio("BM_python_ecef_batch_1e5", "BM_cpp_ecef_batch_1e5", 1.10)
+ratio("BM_python_simulate", "BM_cli_simulate", 1.05)
+ratio("BM_python_simulate", "BM_cpp_simulate", 1.05)
+sys.exit(1 if bad else 0)
+PY
