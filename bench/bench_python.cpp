@@ -3,7 +3,7 @@
 //  - the batch field call magadcs.field.Model.ecef on 1e5 ECEF points beside
 //    FieldModel::ecef_batch on the same points (target: within 10 %);
 //  - one magadcs.simulate(Scenario.from_file(...)) beside the command line's `magadcs simulate`
-//    on the same file (target: within 5 %), and beside load_scenario + sim::simulate in-process.
+//    on the same file, examples/cubesat_wmm2025.yaml (target: within 5 %), and beside load_scenario + sim::simulate in-process.
 // The Python figures come from bench/peers/python_overhead.py run by /usr/bin/python3 with the
 // build tree's module (PYTHONPATH), which times its own calls (median of REPEATS after one
 // untimed call; manual time here, so interpreter start-up is not counted). The CLI is timed
@@ -11,16 +11,15 @@
 // Run it with bench/run_python_bench.sh, which prints the ratios.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <regex>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -48,30 +47,14 @@ std::vector<Eigen::Vector3d> points(int n) {
     const double z = 2.0 * w[0] - 1.0;
     const double phi = 2.0 * M_PI * w[1];
     const double s = std::sqrt(1.0 - z * z);
-    const double rr = 6.6e6 + 0.7e6 * w[2];
+    const double rr = 6.6e6 + 0.6e6 * w[2];
     r[static_cast<std::size_t>(i)] = {rr * s * std::cos(phi), rr * s * std::sin(phi), rr * z};
   }
   return r;
 }
 
-// The scenario both sides run: the CubeSat example for 2 orbits instead of 15.
-const std::string& scenario_file() {
-  static const std::string path = [] {
-    std::ifstream in(std::string(MAGADCS_SOURCE_DIR) + "/examples/cubesat_wmm2025.yaml");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    std::string text = ss.str();
-    const std::string key = "duration_orbits: 15";
-    const auto at = text.find(key);
-    if (at != std::string::npos) text.replace(at, key.size(), "duration_orbits: 2");
-    const auto dir = std::filesystem::temp_directory_path() / "magadcs_bench_python";
-    std::filesystem::create_directories(dir);
-    const std::string p = (dir / "cubesat_2orbits.yaml").string();
-    std::ofstream(p) << text;
-    return p;
-  }();
-  return path;
-}
+// The scenario both sides run: the CubeSat example as it is (15 orbits, settling stop).
+std::string scenario_file() { return std::string(MAGADCS_SOURCE_DIR) + "/examples/cubesat_wmm2025.yaml"; }
 
 std::string run_peer(const std::string& args) {
   const std::string cmd = "PYTHONPATH=" + std::string(MAGADCS_PYTHON_DIR) + " /usr/bin/python3 " +
@@ -90,17 +73,27 @@ double number(const std::string& text, const std::string& pattern) {
   return std::stod(m[1]);
 }
 
+// Timed as the peer times its call: the median of kRepeats calls after one untimed call, on a
+// steady clock (manual time), so that both figures see the same share of a loaded machine.
 void BM_cpp_ecef_batch_1e5(benchmark::State& state) {
   const magadcs::field::FieldModel m = magadcs::field::builtin_model("wmm-2025");
   const auto r = points(kPoints);
   std::vector<Eigen::Vector3d> B(r.size());
   for (auto _ : state) {
     m.ecef_batch(2026.5, r, B);
-    benchmark::DoNotOptimize(B.data());
+    std::vector<double> w;
+    for (int k = 0; k < kRepeats; ++k) {
+      const auto t0 = std::chrono::steady_clock::now();
+      m.ecef_batch(2026.5, r, B);
+      benchmark::DoNotOptimize(B.data());
+      w.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    std::sort(w.begin(), w.end());
+    state.SetIterationTime(w[w.size() / 2]);
   }
   state.counters["B0x_nT"] = B[0].x() * 1e9;
 }
-BENCHMARK(BM_cpp_ecef_batch_1e5)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_cpp_ecef_batch_1e5)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
 
 void BM_python_ecef_batch_1e5(benchmark::State& state) {
   const std::string out = run_peer("field " + std::to_string(kPoints) + " " + std::to_string(kRepeats));

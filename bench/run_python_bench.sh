@@ -30,7 +30,12 @@ for x in doc["benchmarks"]:
         bad += 1
         print(f"SKIPPED {x['name']}: {x.get('error_message')}")
         continue
-    t[x["name"].split("/")[0]] = x["real_time"] * scale[x["time_unit"]]
+    n = x.get("run_name", x["name"]).split("/")[0]
+    if x.get("run_type") == "aggregate":
+        if x.get("aggregate_name") == "median":  # with --benchmark_repetitions: the medians
+            t[n] = x["real_time"] * scale[x["time_unit"]]
+        continue
+    t.setdefault(n, x["real_time"] * scale[x["time_unit"]])
 def ratio(a, b, goal):
     if a in t and b in t:
         r = t[a] / t[b]

@@ -3,7 +3,7 @@
 Usage: python_overhead.py field N REPEATS       the batch field call on N ECEF points
        python_overhead.py simulate FILE REPEATS  Scenario.from_file + simulate of FILE
 Prints "<case> wall [s]: median X min Y" per call (time.perf_counter), after one untimed call.
-The points are those of bench_python.cpp: seeded uniform directions at 6.6e6..7.3e6 m, made
+The points are those of bench_python.cpp: seeded uniform directions at 6.6e6..7.2e6 m, made
 here by the same formula from a shared linear congruential sequence, so both time the same input.
 """
 import statistics
@@ -26,7 +26,7 @@ def lcg_points(n):
     z = 2.0 * u[:, 0] - 1.0
     phi = 2.0 * np.pi * u[:, 1]
     s = np.sqrt(1.0 - z * z)
-    r = 6.6e6 + 0.7e6 * u[:, 2]
+    r = 6.6e6 + 0.6e6 * u[:, 2]
     return np.column_stack([r * s * np.cos(phi), r * s * np.sin(phi), r * z])
 
 
