@@ -10,7 +10,7 @@ from conftest import SOURCE_DIR
 pytest.importorskip("matplotlib")
 
 
-@pytest.mark.parametrize("script", ["cubesat.py"])
+@pytest.mark.parametrize("script", ["cubesat.py", "hokiesat.py"])
 def test_example_script_runs(script, tmp_path):
     env = dict(os.environ, MPLBACKEND="Agg")
     r = subprocess.run([sys.executable, str(SOURCE_DIR / "examples/python" / script), str(tmp_path), "--duration-s",
