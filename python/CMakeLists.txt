@@ -10,7 +10,7 @@ if(Python_FOUND)
 endif()
 if(NOT Python_FOUND OR NOT pybind11_FOUND)
   message(STATUS "MAGADCS_PYTHON: Python >= 3.9 with its development headers or pybind11 not found; "
-                 "the Python module is not built")
+                 "the Python module is not built (Debian: python3-dev pybind11-dev, then -DMAGADCS_PYTHON=ON)")
   set(MAGADCS_PYTHON OFF CACHE BOOL "Build the Python module" FORCE)
   return()
 endif()
@@ -20,10 +20,16 @@ set_target_properties(magadcs PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # (in this build tree the command line and the tests link the same position-independent library)
 
 include(GNUInstallDirs)
+# Debian's layouts: /usr/lib/python3/dist-packages for the system prefix and
+# /usr/local/lib/python3.X/dist-packages for /usr/local, both on its interpreter's sys.path.
+# Not ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages: with the prefix /usr, GNUInstallDirs makes
+# LIBDIR the multiarch lib/x86_64-linux-gnu, which no Python searches.
 if(DEFINED SKBUILD_PLATLIB_DIR)
   set(magadcs_python_default_dir "${SKBUILD_PLATLIB_DIR}")
+elseif(CMAKE_INSTALL_PREFIX STREQUAL "/usr")
+  set(magadcs_python_default_dir "lib/python3/dist-packages")
 else()
-  set(magadcs_python_default_dir "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages")
+  set(magadcs_python_default_dir "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages")
 endif()
 set(MAGADCS_PYTHON_INSTALL_DIR "${magadcs_python_default_dir}" CACHE PATH
     "Where the package magadcs is installed (relative to the prefix unless absolute)")
