@@ -1,6 +1,13 @@
 # The Python module magadcs (docs/python.md): the compiled extension magadcs._core (pybind11) and
 # the pure-Python package around it, importable from ${PROJECT_BINARY_DIR}/python and installed
 # into MAGADCS_PYTHON_INSTALL_DIR.
+# Under the sanitizers an extension module needs their runtime preloaded into the interpreter
+# (LD_PRELOAD=libasan.so): tools/test.sh's ASan phase builds without the module.
+if(MAGADCS_SANITIZE OR MAGADCS_FUZZ)
+  message(STATUS "MAGADCS_PYTHON: not built with MAGADCS_SANITIZE or MAGADCS_FUZZ")
+  set(MAGADCS_PYTHON OFF CACHE BOOL "Build the Python module" FORCE)
+  return()
+endif()
 if(NOT DEFINED Python_EXECUTABLE)
   set(Python_EXECUTABLE /usr/bin/python3)
 endif()

@@ -108,8 +108,15 @@ def scenario_text(d: Mapping[str, Any]) -> str:
     try:
         import yaml  # PyYAML (Debian python3-yaml), optional
     except ImportError:  # pragma: no cover - depends on the machine
-        return json.dumps(d, indent=2) + "\n"
+        return json.dumps(d, indent=2, default=_json_value) + "\n"
     return yaml.safe_dump(dict(d), sort_keys=False, default_flow_style=None)
+
+
+def _json_value(v: Any) -> Any:
+    # dates and times (what a YAML reader makes of an epoch) as ISO 8601 text
+    if hasattr(v, "isoformat"):
+        return v.isoformat()
+    raise TypeError(f"a scenario value of type {type(v).__name__} has no YAML form")
 
 
 @dataclass

@@ -106,3 +106,19 @@ def test_scenario_from_text_dict_and_copy():
     assert r.history["t_s"][-1] == pytest.approx(100)
     frame = pytest.importorskip("pandas") and r.history_frame()
     assert list(frame.columns) == r.columns
+
+
+def test_from_dict_without_pyyaml(monkeypatch):
+    # without PyYAML the dict goes through JSON (valid YAML): the same scenario, and the
+    # messages' line numbers are those of that text
+    import sys
+    yaml = pytest.importorskip("yaml")
+    d = yaml.safe_load((SOURCE_DIR / "examples/thesis/6_3_gg_lqr.yaml").read_text())
+    monkeypatch.setitem(sys.modules, "yaml", None)
+    text = magadcs.scenario_text(d)
+    assert text.lstrip().startswith("{")
+    assert magadcs.Scenario.from_dict(d).name == "thesis-6.3-gg-lqr"
+    d["colour"] = "red"
+    line = next(i + 1 for i, ln in enumerate(magadcs.scenario_text(d).splitlines()) if "colour" in ln)
+    with pytest.raises(magadcs.Error, match=f"^<dict>:{line}: colour: unknown key"):
+        magadcs.Scenario.from_dict(d)
