@@ -81,12 +81,17 @@ def test_robustness_equals_the_command_line(cli, tmp_path):
     assert isinstance(r.axes[0].axis, np.ndarray)
 
 
-def test_optimize_runs():
+def test_optimize_equals_the_command_line(cli, tmp_path):
+    # `magadcs optimize` writes the optimised Q into a scenario file with 10 significant digits:
+    # the same search from Python agrees to that print, 1e-9 relative
+    yaml = pytest.importorskip("yaml")
     path = SOURCE_DIR / "examples/thesis/6_3_gg_lqr.yaml"
+    run_cli(cli, "optimize", str(path), "-o", str(tmp_path / "opt.yaml"), "--max-evaluations", "10")
+    q_cli = np.array(yaml.safe_load((tmp_path / "opt.yaml").read_text())["controller"]["Q"], dtype=float)
     o = magadcs.optimize(str(path), max_evaluations=10)
     assert o.q_diag.shape == (6,) and o.K.shape == (3, 6)
-    assert o.cost <= o.cost0  # the search keeps its best point
-    assert o.evaluations >= 1
+    np.testing.assert_allclose(o.q_diag, q_cli, rtol=1e-9, atol=0)
+    assert o.cost <= o.cost0 and o.evaluations == 10
 
 
 def test_scenario_from_text_dict_and_copy():
