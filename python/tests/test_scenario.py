@@ -64,6 +64,18 @@ def test_design_equals_the_command_line(cli, tmp_path):
     np.testing.assert_allclose(mu, np.sort(np.abs(d.floquet.multipliers)), atol=1e-9)
 
 
+@pytest.mark.parametrize("kind,orbits", [("pd", 1), ("periodic_lqr", 2)])
+def test_other_designs_equal_the_command_line(cli, tmp_path, kind, orbits):
+    # P-D (thesis sec. 6.3.1) and the periodic LQR (sec. 5.1.5: gain table, periodic Riccati)
+    src = SOURCE_DIR / ("examples/thesis/6_3_gg_pd.yaml" if kind == "pd" else "examples/thesis/6_3_gg_lqr.yaml")
+    path = tmp_path / "s.yaml"
+    path.write_text(src.read_text().replace("  type: lqr", "  type: periodic_lqr"))
+    run_cli(cli, "design", str(path), "--json", str(tmp_path / "d.json"), "--floquet-orbits", str(orbits))
+    d = magadcs.design(str(path), floquet_orbits=orbits)
+    assert d.to_dict() == json.loads((tmp_path / "d.json").read_text())
+    assert d.controller == kind and ("floquet_5_orbits" in d.keys()) == (orbits == 1)
+
+
 def test_floquet_equals_the_command_line(cli, tmp_path):
     path = SOURCE_DIR / "examples/thesis/6_3_gg_pd.yaml"
     out = run_cli(cli, "floquet", str(path), "--orbits", "2", "--json")
