@@ -21,7 +21,7 @@ from .scenario import _scenario
 
 # JSON keys holding matrices (lists of rows) and lists of {"re", "im", "abs"}.
 _MATRIX_KEYS = {"F", "G_bar", "K", "K_quaternion", "K_body", "Q", "R", "S", "Kp", "Kd", "Kp0", "Kd0", "K0",
-                "q_diag", "q0_diag", "sigma", "q_bo", "principal_moments_kgm2", "axis"}
+                "q_diag", "q0_diag", "sigma", "q_bo", "principal_moments_kgm2", "axis", "initial_rates_radps"}
 _COMPLEX_KEYS = {"multipliers", "lti_eigenvalues"}
 
 
