@@ -69,7 +69,7 @@ install(FILES ${magadcs_python_files} DESTINATION ${MAGADCS_PYTHON_INSTALL_DIR}/
 # comparisons with its JSON, the reference data of MAGADCS_SHARED_DIR (tests skip without it).
 if(MAGADCS_BUILD_TESTS)
   add_test(NAME python_pytest
-           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(python_pytest PROPERTIES LABELS python TIMEOUT 300
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;MAGADCS_CLI=$<TARGET_FILE:magadcs_cli>;MAGADCS_SHARED_DIR=${MAGADCS_SHARED_DIR};MAGADCS_GEOMAGNETISM_DIR=${MAGADCS_GEOMAGNETISM_DIR};MAGADCS_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg")
