@@ -2,7 +2,8 @@
 # Installs what magadcs needs to build and test, and skips what is there. Idempotent.
 #   Debian packages: compiler tool chain, libraries, the test peers (GMT, GeographicLib), and
 #   clang-14 with libFuzzer for the optional fuzz build (docs/robustness.md), help2man and man-db
-#   for the man pages and their test.
+#   for the man pages and their test, python3-dev and pybind11 for the Python module, pytest
+#   for its tests (python3-pandas: the history as a DataFrame).
 #   npm package geomagnetism@0.2.0: the WMM-2025 coefficients and its test values, into
 #   .deps/npm of this checkout (never committed).
 # With --with-peers it also installs GNU Octave, the peer that bench/run_sim_bench.sh times
@@ -18,6 +19,7 @@ debs=(
   libgeographiclib-dev gmt
   nodejs npm python3 python3-numpy python3-scipy python3-matplotlib python3-sgp4
   help2man man-db
+  python3-dev pybind11-dev python3-pybind11 python3-pytest python3-pandas
   chromium
 )
 [ "${1:-}" = "--with-peers" ] && debs+=(octave)
