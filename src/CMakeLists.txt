@@ -55,12 +55,14 @@ add_library(magadcs
   design/robustness.cpp
   design/tune.cpp
   design/detumble.cpp
+  design/scenario_optimize.cpp
   hardware/coil.cpp
   hardware/analysis.cpp
   sim/simulator.cpp
   io/scenario.cpp
   reproduce/thesis.cpp
   io/results.cpp
+  io/design_json.cpp
   ${builtin_cpp}
   ${report_cpp})
 target_include_directories(magadcs

@@ -10,7 +10,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
-#include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -20,25 +20,15 @@
 #include "magadcs/control/lqr.hpp"
 #include "magadcs/design/optimize.hpp"
 #include "magadcs/design/robustness.hpp"
+#include "magadcs/design/scenario_optimize.hpp"
 #include "magadcs/error.hpp"
-#include "magadcs/io/json_matrix.hpp"
+#include "magadcs/io/design_json.hpp"
 #include "magadcs/io/results.hpp"
 #include "magadcs/io/scenario.hpp"
 
 namespace magadcs::cli {
 namespace {
 
-using nlohmann::json;
-
-using io::matrix_json;
-
-template <class V>
-json complex_json(const V& v) {
-  json out = json::array();
-  for (int i = 0; i < v.size(); ++i)
-    out.push_back({{"re", v[i].real()}, {"im", v[i].imag()}, {"abs", std::abs(v[i])}});
-  return out;
-}
 
 template <class M>
 void print_matrix(std::ostream& os, const std::string& title, const M& m) {
@@ -51,68 +41,6 @@ void print_matrix(std::ostream& os, const std::string& title, const M& m) {
 }
 
 std::string form_name(control::StateForm f) { return f == control::StateForm::quaternion ? "quaternion" : "euler"; }
-
-json floquet_json(const control::FloquetResult& f) {
-  return {{"span_s", f.span_s},
-          {"steps", f.steps},
-          {"multipliers", complex_json(f.multipliers)},
-          {"spectral_radius", f.spectral_radius},
-          {"stable", f.stable},
-          {"trace_integral", f.trace_integral},
-          {"liouville_rel_error", f.liouville_rel_error}};
-}
-
-json design_json(const io::LoadedScenario& ls, const control::Design& d) {
-  const control::DesignSpec& s = ls.design;
-  json j;
-  j["scenario"] = ls.scenario.name;
-  j["conventions"] = s.conventions == control::Conventions::thesis ? "thesis" : "physical";
-  j["controller"] = s.kind == control::LawKind::none   ? "none"
-                    : s.kind == control::LawKind::pd   ? "pd"
-                    : s.kind == control::LawKind::lqr  ? "lqr"
-                                                       : "periodic_lqr";
-  j["form"] = form_name(s.form);
-  j["law"] = s.law == control::MomentLaw::mapping ? "mapping" : "projection";
-  j["orbits"] = s.orbits;
-  j["orbital_rate_radps"] = d.model.orbital_rate_radps();
-  j["period_s"] = d.model.period_s();
-  j["sigma"] = {d.model.sigma()[0], d.model.sigma()[1], d.model.sigma()[2]};
-  {
-    const Equilibrium& eq = d.model.equilibrium();
-    const Eigen::Vector4d q = eq.q_bo.coeffs();
-    j["equilibrium"] = {{"q_bo", {q[0], q[1], q[2], q[3]}},
-                        {"offset_deg", eq.offset_rad * 180.0 / M_PI},
-                        {"principal_moments_kgm2", {eq.moments_kgm2[0], eq.moments_kgm2[1], eq.moments_kgm2[2]}}};
-    j["K_body"] = matrix_json(control::gain_in_body_axes(d.K, eq.R_be));
-  }
-  j["F"] = matrix_json(d.model.F());
-  j["G_bar"] = matrix_json(d.model.G_bar());
-  j["G_bar_error"] = d.model.G_bar_error();
-  j["G_bar_evaluations"] = d.model.G_bar_evaluations();
-  j["K"] = matrix_json(d.K);
-  j["K_quaternion"] = matrix_json(d.K_quaternion);
-  if (s.kind == control::LawKind::lqr || s.kind == control::LawKind::periodic_lqr) {
-    j["Q"] = matrix_json(s.Q);
-    j["R"] = matrix_json(s.R);
-  }
-  if (d.periodic) {
-    j["periodic_riccati"] = {{"method", d.periodic->method},
-                             {"intervals", d.periodic->intervals},
-                             {"doublings", d.periodic->doublings},
-                             {"residual", d.periodic->residual},
-                             {"interpolation_error", d.periodic->interpolation_error},
-                             {"spectral_radius", d.periodic->spectral_radius}};
-    j["gain_table"] = {{"t0_s", d.K_table->t0_s()}, {"step_s", d.K_table->step_s()},
-                       {"nodes", d.K_table->nodes().size()}};
-  }
-  if (d.care) {
-    j["riccati"] = {{"S", matrix_json(d.care->S)}, {"residual_rel", d.care->residual_rel}};
-  }
-  j["lti_eigenvalues"] = complex_json(d.lti_eigenvalues);
-  j["floquet"] = floquet_json(d.floquet);
-  j["verdict"] = d.floquet.stable ? "stable" : "unstable";
-  return j;
-}
 
 void print_design(std::ostream& os, const io::LoadedScenario& ls, const control::Design& d) {
   const control::DesignSpec& s = ls.design;
@@ -233,35 +161,12 @@ YAML::Node law_section(YAML::Node& root) {
   return root["controller"];
 }
 
-// magadcs optimize on a P-D scenario: the 18 (or 6 diagonal) gains on the Floquet cost.
+// magadcs optimize on a P-D scenario, after the search: the 18 (or 6 diagonal) gains on the
+// Floquet cost, printed and written into the scenario.
 template <class Args>
-int optimize_pd(const Args& a, const io::LoadedScenario& ls) {
-  const control::DesignSpec& s = ls.design;
-  control::DesignSpec quick = s;
-  quick.floquet_check = false;
-  const control::Design d = control::design(ls.scenario, quick);
-  control::PdGainProblem p;
-  p.F = d.model.F();
-  p.G = d.model.input_fn();
-  p.t0_s = d.model.t0_s();
-  p.period_s = d.model.period_s();
-  p.periods = a.orbits;
-  p.Kp0 = s.Kp;
-  p.Kd0 = s.Kd;
-  p.full = a.gains == "full";
-  p.gain_scale = 2.0 / control::quaternion_gain_factor(s.form);  // as control::design
-  control::QOptimizeOptions o;
-  o.max_evaluations = a.max_evaluations;
-  o.initial_step = 0.3;
-  o.xtol_log = 1e-5;
-  o.progress = [](const control::QProgress& g) {
-    if (g.evaluations % 50 == 0)
-      std::cerr << "\roptimize: evaluation " << g.evaluations << ", best cost " << g.best_cost << ", spectral radius "
-                << g.spectral_radius << "      " << std::flush;
-  };
-  const control::PdOptimizeResult r = control::optimize_pd_gains(p, o);
-  std::cerr << "\n";
-  std::cout << "P-D gains, " << (p.full ? "all 18 entries" : "the 6 diagonal entries") << " (sec. 7.3)\n";
+int write_optimized_pd(const Args& a, const control::PdOptimizeResult& r) {
+  const bool full = a.gains == "full";
+  std::cout << "P-D gains, " << (full ? "all 18 entries" : "the 6 diagonal entries") << " (sec. 7.3)\n";
   std::cout << "Floquet cost over " << a.orbits << " orbit" << (a.orbits > 1 ? "s" : "") << "\n";
   std::cout << "start  cost " << r.cost0 << ", spectral radius " << r.floquet0.spectral_radius << "\n";
   std::cout << "result cost " << r.cost << ", spectral radius " << r.floquet.spectral_radius << " ("
@@ -314,26 +219,18 @@ std::function<int()> add_design_command(CLI::App& app) {
     ls.design.floquet.periods = a->periods;
     const control::Design d = control::design(ls.scenario, ls.design);
     print_design(std::cout, ls, d);
-    nlohmann::json j = design_json(ls, d);
-    if (a->periods == 1 && ls.design.kind != control::LawKind::none) {
-      // The real field is periodic with the orbit only nearly (the Earth turns under it, sec.
-      // 5.1.5): a loop stable over one orbit can still grow over several (docs/thesis.md, I618-Q2:
-      // 0.675 over one orbit, 65.7 over five). The radius over five orbits says whether it holds.
-      constexpr int kOrbits = 5;
-      control::FloquetOptions opt5 = ls.design.floquet;
-      opt5.periods = kOrbits;
-      const control::FloquetResult f5 = control::design_floquet(d, opt5);
-      const double rho5 = f5.spectral_radius;
-      std::cout << "over " << kOrbits << " orbits: spectral radius " << rho5 << " (" << std::pow(rho5, 1.0 / kOrbits)
-                << " per orbit) -> " << (f5.stable ? "STABLE" : "UNSTABLE") << "\n";
-      if (d.floquet.stable && !f5.stable)
-        std::cout << "warning: stable over one orbit but not over " << kOrbits
+    const std::optional<control::FloquetResult> f5 = control::multi_orbit_check(d, ls.design);
+    if (f5) {
+      const double rho5 = f5->spectral_radius;
+      std::cout << "over " << control::kCheckOrbits << " orbits: spectral radius " << rho5 << " ("
+                << std::pow(rho5, 1.0 / control::kCheckOrbits) << " per orbit) -> " << (f5->stable ? "STABLE" : "UNSTABLE")
+                << "\n";
+      if (d.floquet.stable && !f5->stable)
+        std::cout << "warning: stable over one orbit but not over " << control::kCheckOrbits
                   << ": the field does not repeat with the orbit; check `magadcs floquet --orbits N` and consider "
                      "`orbits: N` for G-bar (docs/control.md)\n";
-      j["floquet_5_orbits"] = floquet_json(f5);
-      j["verdict_5_orbits"] = f5.stable ? "stable" : "unstable";
     }
-    if (!a->json_out.empty()) write_atomically(a->json_out, j.dump(2) + "\n");
+    if (!a->json_out.empty()) write_atomically(a->json_out, io::design_json(ls, d, f5) + "\n");
     return 0;
   };
 }
@@ -360,7 +257,7 @@ std::function<int()> add_floquet_command(CLI::App& app) {
         a->method == "rk4" ? control::FloquetOptions::Method::rk4 : control::FloquetOptions::Method::rkf78;
     const control::Design d = control::design(ls.scenario, ls.design);
     if (a->json) {
-      std::cout << floquet_json(d.floquet).dump(2) << "\n";
+      std::cout << io::floquet_json(d.floquet) << "\n";
       return 0;
     }
     std::cout << "monodromy over " << d.floquet.span_s << " s, " << d.floquet.steps << " steps:\n";
@@ -430,62 +327,30 @@ std::function<int()> add_optimize_command(CLI::App& app) {
       if (constrained) throw Error("--peak-moment-limit-Am2: the constrained search is for LQR weights (type lqr)");
       if (method_opt->count() > 0 && a->method != "nelder-mead")
         throw Error("--method " + a->method + ": P-D gains are searched by Nelder-Mead");
-      return optimize_pd(*a, ls);
+    } else if (gains_opt->count() > 0) {
+      throw Error("--gains: for a P-D controller (type pd) only");
     }
-    if (gains_opt->count() > 0) throw Error("--gains: for a P-D controller (type pd) only");
-    if (s.kind != control::LawKind::lqr || s.K)
-      throw Error(a->scenario + ": controller: optimize needs type lqr with a weight Q (not given gains K), or type pd");
-    if (!s.Q.isDiagonal(0.0)) throw Error(a->scenario + ": controller.Q: optimize works on a diagonal Q");
-    control::DesignSpec quick = s;
-    quick.floquet_check = false;
-    const control::Design d = control::design(ls.scenario, quick);
-    control::QProblem p;
-    p.F = d.model.F();
-    p.G_bar = d.model.G_bar();
-    p.G = d.model.input_fn();
-    p.R = s.R;
-    p.q0_diag = s.Q.diagonal();
-    p.t0_s = d.model.t0_s();
-    p.period_s = d.model.period_s();
-    p.periods = a->orbits;
-    auto progress = [](const control::QProgress& g) {
-      if (g.evaluations % 20 == 0)
-        std::cerr << "\roptimize: evaluation " << g.evaluations << ", best cost " << g.best_cost
-                  << ", spectral radius " << g.spectral_radius << "      " << std::flush;
+    control::ScenarioOptimizeOptions opt;
+    opt.method = s.kind == control::LawKind::pd ? "nelder-mead" : a->method;
+    opt.max_evaluations = a->max_evaluations;
+    opt.orbits = a->orbits;
+    opt.peak_moment_limit_Am2 = constrained ? a->peak_moment_limit : std::nan("");
+    opt.constraint_orbits = a->constraint_orbits;
+    opt.full_gains = s.kind != control::LawKind::pd || a->gains == "full";
+    // a progress line on stderr: every 50th evaluation of a P-D search, every 20th of an LQR's,
+    // every one of the constrained search (its evaluations are nonlinear simulations)
+    const int every = s.kind == control::LawKind::pd ? 50 : constrained ? 1 : 20;
+    opt.progress = [every, constrained](const control::QProgress& g) {
+      if (g.evaluations % every != 0) return;
+      std::cerr << "\roptimize: evaluation " << g.evaluations << ", best cost " << g.best_cost << ", spectral radius "
+                << g.spectral_radius;
+      if (constrained) std::cerr << ", peak |M| " << g.constraint << " A m^2";
+      std::cerr << "      " << std::flush;
     };
-    control::QOptimizeResult r;
-    if (constrained) {
-      // c(K): the peak applied |M| of the scenario's nonlinear simulation (its initial state,
-      // field, integrator and limits) over the first --constraint-orbits orbits, with the LQR of
-      // K. K is on the model's state; the nonlinear LQR feeds back the quaternion state.
-      sim::Scenario csc = ls.scenario;
-      csc.duration_s = a->constraint_orbits * d.model.period_s();
-      csc.settling.stop = false;
-      const double to_q = control::quaternion_gain_factor(s.form);
-      const control::DesignSpec spec = s;
-      const Equilibrium eq = d.model.equilibrium();
-      const control::GainConstraintFn peak = [csc, to_q, spec, eq](const control::Mat36& K) {
-        return sim::simulate(csc, *control::make_controller(spec, to_q * K, eq)).summary.peak_moment_norm_Am2;
-      };
-      control::QOptimizeOptions o;
-      o.max_evaluations = a->max_evaluations;
-      o.progress = [](const control::QProgress& g) {
-        std::cerr << "\roptimize: evaluation " << g.evaluations << ", best cost " << g.best_cost
-                  << ", spectral radius " << g.spectral_radius << ", peak |M| " << g.constraint << " A m^2      "
-                  << std::flush;
-      };
-      r = control::optimize_q_constrained(p, peak, a->peak_moment_limit, o);
-    } else if (a->method == "nelder-mead") {
-      control::QOptimizeOptions o;
-      o.max_evaluations = a->max_evaluations;
-      o.progress = progress;
-      r = control::optimize_q_nelder_mead(p, o);
-    } else {
-      control::EigenvectorOptions o;
-      o.progress = progress;
-      r = control::optimize_q_eigenvector(p, o);
-    }
+    const control::ScenarioOptimizeResult res = control::optimize_scenario(ls.scenario, s, a->scenario, opt);
     std::cerr << "\n";
+    if (res.pd) return write_optimized_pd(*a, *res.pd);
+    const control::QOptimizeResult& r = *res.lqr;
     std::cout << "start  Q diag " << r.q0_diag.transpose() << "\n       cost " << r.cost0 << ", spectral radius "
               << r.floquet0.spectral_radius << "\n";
     std::cout << "result Q diag " << r.q_diag.transpose() << "\n       cost " << r.cost << ", spectral radius "
@@ -648,29 +513,8 @@ std::function<int()> add_robustness_command(CLI::App& app) {
       o.initial_rates_radps.push_back(ls.scenario.w0_radps);
     }
     const control::RobustnessResult r = control::capture_angle(ls.scenario, *ls.controller, o);
-    const auto deg_or_null = [&](double x) { return std::isfinite(x) ? json(x / kDeg) : json(nullptr); };
     if (a->json) {
-      json j;
-      j["scenario"] = ls.scenario.name;
-      j["controller"] = ls.controller->name();
-      j["duration_s"] = ls.scenario.duration_s;
-      j["threshold_deg"] = r.threshold_rad / kDeg;
-      j["resolution_deg"] = a->resolution_deg;
-      j["min_angle_deg"] = a->min_angle_deg;
-      j["max_angle_deg"] = a->max_angle_deg;
-      j["initial_rates_radps"] = json::array();
-      for (const auto& w : o.initial_rates_radps) j["initial_rates_radps"].push_back({w.x(), w.y(), w.z()});
-      j["axes"] = json::array();
-      for (const auto& x : r.axes)
-        j["axes"].push_back({{"axis", {x.axis.x(), x.axis.y(), x.axis.z()}},
-                             {"capture_angle_deg", x.capture_angle_rad / kDeg},
-                             {"first_failure_deg", deg_or_null(x.first_failure_rad)},
-                             {"simulations", x.simulations}});
-      j["capture_angle_deg"] = r.capture_angle_rad / kDeg;
-      j["weakest_axis"] = r.weakest_axis;
-      j["simulations"] = r.simulations;
-      j["wall_time_s"] = r.wall_time_s;
-      std::cout << j.dump(2) << "\n";
+      std::cout << io::robustness_json(ls, o, {a->resolution_deg, a->min_angle_deg, a->max_angle_deg}, r) << "\n";
       return 0;
     }
     std::cout << "scenario " << ls.scenario.name << ", controller " << ls.controller->name() << ": converged = pointing error < "

@@ -1,112 +1,33 @@
 // magadcs._core: scenarios (io/scenario.hpp), the simulation (sim/simulator.hpp, io/results.hpp)
 // and the control design (design/*.hpp) as the command line runs them.
 //
-// The results that the command line writes as JSON are built here by the same library calls and
-// the same JSON writer (nlohmann-json; io::summary_json for the simulation's summary), and handed
-// to Python as that text, which the Python layer parses: the numbers are the same doubles.
-// design_json, floquet_json and the robustness JSON follow apps/magadcs/design_command.cpp key by
-// key (tests/python compares them with the command's files).
+// The results that the command line writes as JSON come from the same library calls and the same
+// writers (io::summary_json for the simulation's summary; io/design_json.hpp for the design,
+// Floquet, optimize and robustness documents; design/scenario_optimize.hpp runs optimize's
+// search), handed to Python as that text, which the Python layer parses: the numbers are the
+// same doubles (python/tests compares them with the command's files).
 #include <chrono>
 #include <cmath>
 #include <complex>
 #include <memory>
 #include <optional>
-#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
 #include "bind.hpp"
-#include "magadcs/control/lqr.hpp"
 #include "magadcs/design/design.hpp"
-#include "magadcs/design/optimize.hpp"
 #include "magadcs/design/robustness.hpp"
-#include "magadcs/io/json_matrix.hpp"
+#include "magadcs/design/scenario_optimize.hpp"
+#include "magadcs/io/design_json.hpp"
 #include "magadcs/io/results.hpp"
 #include "magadcs/io/scenario.hpp"
 
 namespace magadcs::python {
 namespace {
 
-using nlohmann::json;
-using io::matrix_json;
 using Scenario = std::shared_ptr<io::LoadedScenario>;
 
 constexpr double kRad2Deg = 180.0 / M_PI;
-
-template <class V>
-json complex_json(const V& v) {
-  json out = json::array();
-  for (int i = 0; i < v.size(); ++i) out.push_back({{"re", v[i].real()}, {"im", v[i].imag()}, {"abs", std::abs(v[i])}});
-  return out;
-}
-
-std::string form_name(control::StateForm f) { return f == control::StateForm::quaternion ? "quaternion" : "euler"; }
-
-json floquet_json(const control::FloquetResult& f) {
-  return {{"span_s", f.span_s},
-          {"steps", f.steps},
-          {"multipliers", complex_json(f.multipliers)},
-          {"spectral_radius", f.spectral_radius},
-          {"stable", f.stable},
-          {"trace_integral", f.trace_integral},
-          {"liouville_rel_error", f.liouville_rel_error}};
-}
-
-json design_json(const io::LoadedScenario& ls, const control::DesignSpec& s, const control::Design& d) {
-  json j;
-  j["scenario"] = ls.scenario.name;
-  j["conventions"] = s.conventions == control::Conventions::thesis ? "thesis" : "physical";
-  j["controller"] = s.kind == control::LawKind::none   ? "none"
-                    : s.kind == control::LawKind::pd   ? "pd"
-                    : s.kind == control::LawKind::lqr  ? "lqr"
-                                                       : "periodic_lqr";
-  j["form"] = form_name(s.form);
-  j["law"] = s.law == control::MomentLaw::mapping ? "mapping" : "projection";
-  j["orbits"] = s.orbits;
-  j["orbital_rate_radps"] = d.model.orbital_rate_radps();
-  j["period_s"] = d.model.period_s();
-  j["sigma"] = {d.model.sigma()[0], d.model.sigma()[1], d.model.sigma()[2]};
-  {
-    const Equilibrium& eq = d.model.equilibrium();
-    const Eigen::Vector4d q = eq.q_bo.coeffs();
-    j["equilibrium"] = {{"q_bo", {q[0], q[1], q[2], q[3]}},
-                        {"offset_deg", eq.offset_rad * 180.0 / M_PI},
-                        {"principal_moments_kgm2", {eq.moments_kgm2[0], eq.moments_kgm2[1], eq.moments_kgm2[2]}}};
-    j["K_body"] = matrix_json(control::gain_in_body_axes(d.K, eq.R_be));
-  }
-  j["F"] = matrix_json(d.model.F());
-  j["G_bar"] = matrix_json(d.model.G_bar());
-  j["G_bar_error"] = d.model.G_bar_error();
-  j["G_bar_evaluations"] = d.model.G_bar_evaluations();
-  j["K"] = matrix_json(d.K);
-  j["K_quaternion"] = matrix_json(d.K_quaternion);
-  if (s.kind == control::LawKind::lqr || s.kind == control::LawKind::periodic_lqr) {
-    j["Q"] = matrix_json(s.Q);
-    j["R"] = matrix_json(s.R);
-  }
-  if (d.periodic) {
-    j["periodic_riccati"] = {{"method", d.periodic->method},
-                             {"intervals", d.periodic->intervals},
-                             {"doublings", d.periodic->doublings},
-                             {"residual", d.periodic->residual},
-                             {"interpolation_error", d.periodic->interpolation_error},
-                             {"spectral_radius", d.periodic->spectral_radius}};
-    j["gain_table"] = {{"t0_s", d.K_table->t0_s()}, {"step_s", d.K_table->step_s()},
-                       {"nodes", d.K_table->nodes().size()}};
-  }
-  if (d.care) j["riccati"] = {{"S", matrix_json(d.care->S)}, {"residual_rel", d.care->residual_rel}};
-  j["lti_eigenvalues"] = complex_json(d.lti_eigenvalues);
-  j["floquet"] = floquet_json(d.floquet);
-  j["verdict"] = d.floquet.stable ? "stable" : "unstable";
-  return j;
-}
-
-template <class M>
-Array complex_parts(const M& v) {  // (n, 2): re, im
-  Array a({static_cast<py::ssize_t>(v.size()), py::ssize_t{2}});
-  for (int i = 0; i < v.size(); ++i) a.mutable_data()[2 * i] = v[i].real(), a.mutable_data()[2 * i + 1] = v[i].imag();
-  return a;
-}
 
 py::dict floquet_extras(const control::FloquetResult& f) {
   py::dict x;
@@ -191,33 +112,24 @@ py::tuple design(const Scenario& ls, int floquet_orbits) {
     throw Error("floquet_orbits " + std::to_string(floquet_orbits) + ": must be in 1..1000");
   control::DesignSpec spec = ls->design;
   spec.floquet.periods = floquet_orbits;
-  json j;
+  std::string text;
   py::dict x;
   {
     std::optional<control::Design> od;
-    control::FloquetResult f5;
-    bool five = false;
+    std::optional<control::FloquetResult> f5;
     {
       py::gil_scoped_release nogil;
       od.emplace(control::design(ls->scenario, spec));
-      j = design_json(*ls, spec, *od);
-      if (floquet_orbits == 1 && spec.kind != control::LawKind::none) {
-        constexpr int kOrbits = 5;  // as the command: the field repeats with the orbit only nearly
-        control::FloquetOptions opt5 = spec.floquet;
-        opt5.periods = kOrbits;
-        f5 = control::design_floquet(*od, opt5);
-        j["floquet_5_orbits"] = floquet_json(f5);
-        j["verdict_5_orbits"] = f5.stable ? "stable" : "unstable";
-        five = true;
-      }
+      f5 = control::multi_orbit_check(*od, spec);  // as the command
+      text = io::design_json(*ls, *od, f5);
     }
     const control::Design& d = *od;
     x["floquet"] = floquet_extras(d.floquet);
-    if (five) x["floquet_5_orbits"] = floquet_extras(f5);
+    if (f5) x["floquet_5_orbits"] = floquet_extras(*f5);
     x["A_lti"] = to_array(d.A_lti);
     x["R_be"] = to_array(d.model.equilibrium().R_be);
   }
-  return py::make_tuple(j.dump(2), x);
+  return py::make_tuple(text, x);
 }
 
 // `magadcs floquet --orbits N --method M --json`.
@@ -232,7 +144,7 @@ py::tuple floquet(const Scenario& ls, int orbits, const std::string& method) {
     py::gil_scoped_release nogil;
     d.emplace(control::design(ls->scenario, spec));
   }
-  return py::make_tuple(floquet_json(d->floquet).dump(2), floquet_extras(d->floquet));
+  return py::make_tuple(io::floquet_json(d->floquet), floquet_extras(d->floquet));
 }
 
 // `magadcs optimize` on an LQR scenario with a diagonal Q (unconstrained: Nelder-Mead or the
@@ -240,112 +152,17 @@ py::tuple floquet(const Scenario& ls, int orbits, const std::string& method) {
 // the result as JSON (the command writes it as a scenario file instead).
 std::string optimize(const Scenario& ls, const std::string& method, int max_evaluations, int orbits,
                      double peak_moment_limit_Am2, int constraint_orbits, const std::string& gains) {
-  const control::DesignSpec& s = ls->design;
-  const bool constrained = !std::isnan(peak_moment_limit_Am2);
-  if (method != "nelder-mead" && method != "eigenvector")
-    throw Error("method '" + method + "': must be nelder-mead or eigenvector");
   if (gains != "full" && gains != "diagonal") throw Error("gains '" + gains + "': must be full or diagonal");
-  if (max_evaluations < 10 || max_evaluations > 1000000)
-    throw Error("max_evaluations " + std::to_string(max_evaluations) + ": must be in 10..1000000");
-  if (orbits < 1 || orbits > 100) throw Error("orbits " + std::to_string(orbits) + ": must be in 1..100");
-  if (constraint_orbits < 1) throw Error("constraint_orbits " + std::to_string(constraint_orbits) + ": must be >= 1");
-  if (constrained && (!std::isfinite(peak_moment_limit_Am2) || peak_moment_limit_Am2 <= 0.0))
-    throw Error("peak_moment_limit_Am2 " + format_number(peak_moment_limit_Am2) + ": must be positive and finite");
-  if (constrained && method != "nelder-mead")
-    throw Error("method " + method + ": peak_moment_limit_Am2 uses its own method (COBYLA)");
-  control::DesignSpec quick = s;
-  quick.floquet_check = false;
-  json j;
-  j["scenario"] = ls->scenario.name;
+  control::ScenarioOptimizeOptions o;
+  o.method = method;
+  o.max_evaluations = max_evaluations;
+  o.orbits = orbits;
+  o.peak_moment_limit_Am2 = peak_moment_limit_Am2;
+  o.constraint_orbits = constraint_orbits;
+  o.full_gains = gains == "full";
   py::gil_scoped_release nogil;
-  if (s.kind == control::LawKind::pd) {
-    if (constrained) throw Error("peak_moment_limit_Am2: the constrained search is for LQR weights (type lqr)");
-    if (method != "nelder-mead") throw Error("method " + method + ": P-D gains are searched by Nelder-Mead");
-    const control::Design d = control::design(ls->scenario, quick);
-    control::PdGainProblem p;
-    p.F = d.model.F();
-    p.G = d.model.input_fn();
-    p.t0_s = d.model.t0_s();
-    p.period_s = d.model.period_s();
-    p.periods = orbits;
-    p.Kp0 = s.Kp;
-    p.Kd0 = s.Kd;
-    p.full = gains == "full";
-    p.gain_scale = 2.0 / control::quaternion_gain_factor(s.form);  // as control::design
-    control::QOptimizeOptions o;
-    o.max_evaluations = max_evaluations;
-    o.initial_step = 0.3;  // as the command
-    o.xtol_log = 1e-5;
-    const control::PdOptimizeResult r = control::optimize_pd_gains(p, o);
-    j["kind"] = "pd";
-    j["gains"] = gains;
-    j["Kp"] = matrix_json(r.Kp);
-    j["Kd"] = matrix_json(r.Kd);
-    j["Kp0"] = matrix_json(r.Kp0);
-    j["Kd0"] = matrix_json(r.Kd0);
-    j["cost"] = r.cost;
-    j["cost0"] = r.cost0;
-    j["floquet"] = floquet_json(r.floquet);
-    j["floquet0"] = floquet_json(r.floquet0);
-    j["evaluations"] = r.evaluations;
-    j["stop_reason"] = r.stop_reason;
-    return j.dump(2);
-  }
-  if (gains != "full") throw Error("gains: for a P-D controller (type pd) only");
-  if (s.kind != control::LawKind::lqr || s.K)
-    throw Error(ls->source + ": controller: optimize needs type lqr with a weight Q (not given gains K), or type pd");
-  if (!s.Q.isDiagonal(0.0)) throw Error(ls->source + ": controller.Q: optimize works on a diagonal Q");
-  const control::Design d = control::design(ls->scenario, quick);
-  control::QProblem p;
-  p.F = d.model.F();
-  p.G_bar = d.model.G_bar();
-  p.G = d.model.input_fn();
-  p.R = s.R;
-  p.q0_diag = s.Q.diagonal();
-  p.t0_s = d.model.t0_s();
-  p.period_s = d.model.period_s();
-  p.periods = orbits;
-  control::QOptimizeResult r;
-  if (constrained) {
-    // c(K): the peak applied |M| of the scenario's nonlinear run over constraint_orbits orbits
-    sim::Scenario csc = ls->scenario;
-    csc.duration_s = constraint_orbits * d.model.period_s();
-    csc.settling.stop = false;
-    const double to_q = control::quaternion_gain_factor(s.form);
-    const control::DesignSpec spec = s;
-    const Equilibrium eq = d.model.equilibrium();
-    const control::GainConstraintFn peak = [csc, to_q, spec, eq](const control::Mat36& K) {
-      return sim::simulate(csc, *control::make_controller(spec, to_q * K, eq)).summary.peak_moment_norm_Am2;
-    };
-    control::QOptimizeOptions o;
-    o.max_evaluations = max_evaluations;
-    r = control::optimize_q_constrained(p, peak, peak_moment_limit_Am2, o);
-  } else if (method == "nelder-mead") {
-    control::QOptimizeOptions o;
-    o.max_evaluations = max_evaluations;
-    r = control::optimize_q_nelder_mead(p, o);
-  } else {
-    r = control::optimize_q_eigenvector(p, control::EigenvectorOptions{});
-  }
-  j["kind"] = "lqr";
-  j["method"] = constrained ? "cobyla" : method;
-  j["q_diag"] = std::vector<double>(r.q_diag.data(), r.q_diag.data() + 6);
-  j["q0_diag"] = std::vector<double>(r.q0_diag.data(), r.q0_diag.data() + 6);
-  j["K"] = matrix_json(r.K);
-  j["K0"] = matrix_json(r.K0);
-  j["cost"] = r.cost;
-  j["cost0"] = r.cost0;
-  j["floquet"] = floquet_json(r.floquet);
-  j["floquet0"] = floquet_json(r.floquet0);
-  j["evaluations"] = r.evaluations;
-  j["iterations"] = r.iterations;
-  j["stop_reason"] = r.stop_reason;
-  if (constrained) {
-    j["peak_moment_limit_Am2"] = peak_moment_limit_Am2;
-    j["constraint"] = r.constraint;
-    j["constraint0"] = r.constraint0;
-  }
-  return j.dump(2);
+  const control::ScenarioOptimizeResult r = control::optimize_scenario(ls->scenario, ls->design, ls->source, o);
+  return io::optimize_json(*ls, o, r);
 }
 
 // `magadcs robustness --json` with its options.
@@ -380,28 +197,7 @@ std::string robustness(const Scenario& ls, double resolution_deg, double min_ang
     py::gil_scoped_release nogil;
     r = control::capture_angle(ls->scenario, *ls->controller, o);
   }
-  const auto deg_or_null = [&](double x) { return std::isfinite(x) ? json(x / kDeg) : json(nullptr); };
-  json j;
-  j["scenario"] = ls->scenario.name;
-  j["controller"] = ls->controller->name();
-  j["duration_s"] = ls->scenario.duration_s;
-  j["threshold_deg"] = r.threshold_rad / kDeg;
-  j["resolution_deg"] = resolution_deg;
-  j["min_angle_deg"] = min_angle_deg;
-  j["max_angle_deg"] = max_angle_deg;
-  j["initial_rates_radps"] = json::array();
-  for (const auto& w : o.initial_rates_radps) j["initial_rates_radps"].push_back({w.x(), w.y(), w.z()});
-  j["axes"] = json::array();
-  for (const auto& x : r.axes)
-    j["axes"].push_back({{"axis", {x.axis.x(), x.axis.y(), x.axis.z()}},
-                         {"capture_angle_deg", x.capture_angle_rad / kDeg},
-                         {"first_failure_deg", deg_or_null(x.first_failure_rad)},
-                         {"simulations", x.simulations}});
-  j["capture_angle_deg"] = r.capture_angle_rad / kDeg;
-  j["weakest_axis"] = r.weakest_axis;
-  j["simulations"] = r.simulations;
-  j["wall_time_s"] = r.wall_time_s;
-  return j.dump(2);
+  return io::robustness_json(*ls, o, {resolution_deg, min_angle_deg, max_angle_deg}, r);
 }
 
 }  // namespace

@@ -139,6 +139,13 @@ FloquetResult design_floquet(const Design& d, const FloquetOptions& opt) {
   return out;
 }
 
+std::optional<FloquetResult> multi_orbit_check(const Design& d, const DesignSpec& spec) {
+  if (spec.floquet.periods != 1 || spec.kind == LawKind::none) return std::nullopt;
+  FloquetOptions opt = spec.floquet;
+  opt.periods = kCheckOrbits;
+  return design_floquet(d, opt);
+}
+
 std::unique_ptr<Controller> make_controller(const DesignSpec& spec, const Mat36& K_quaternion,
                                             const Equilibrium& eq) {
   std::unique_ptr<Controller> c;

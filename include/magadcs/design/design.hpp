@@ -69,6 +69,14 @@ struct Design {
 // the model's t0 (floquet.hpp; with K(t) of a periodic LQR through floquet_general).
 FloquetResult design_floquet(const Design& d, const FloquetOptions& opt);
 
+// The real field is periodic with the orbit only nearly (the Earth turns under it, sec. 5.1.5):
+// a loop stable over one orbit can still grow over several (docs/thesis.md, I618-Q2: 0.675 over
+// one orbit, 65.7 over five). `magadcs design` therefore also reports the monodromy over
+// kCheckOrbits orbits: that of a design made with spec.floquet.periods = 1 and a controller;
+// nullopt otherwise (a monodromy over several orbits already, or no law).
+inline constexpr int kCheckOrbits = 5;
+std::optional<FloquetResult> multi_orbit_check(const Design& d, const DesignSpec& spec);
+
 // The scenario with the thesis's design conventions applied to its field (see above). Throws
 // Error if the scenario has no spherical-harmonic coefficients to take the dipole from.
 sim::Scenario apply_thesis_conventions(const sim::Scenario& sc);
