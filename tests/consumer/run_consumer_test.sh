@@ -8,7 +8,8 @@
 # 4. with the source tree and the build tree hidden (an empty tmpfs mounted over each, in a
 #    private mount namespace: the trees "moved away"), the consumer runs, its field value
 #    equals the installed `magadcs field`'s, and the installed `magadcs run` writes the
-#    HokieSat report (the report script and the field models are compiled in).
+#    HokieSat report (the report script and the field models are compiled in), and the
+#    installed Python module imports and agrees with the installed `magadcs field`.
 # Exit 77 (ctest: skipped, with the reason) where a mount namespace cannot be made.
 set -euo pipefail
 build=$(cd "$1" && pwd)
@@ -75,6 +76,26 @@ want = [row["X_nT"], row["Y_nT"], row["Z_nT"]]
 assert got == want, (got, want)
 print("field: consumer", got, "== magadcs field", want)
 PY
+# the installed Python module, where it was built: imported from the prefix alone
+core=$(find "$prefix" -name '_core*.so' -path '*/magadcs/*' | head -1)
+if [ -n "$core" ]; then
+  pydir=$(dirname "$(dirname "$core")")
+  hidden "$prefix/bin/magadcs" field --model igrf-14 --lat -33.9 --lon 18.4 --alt-km 550 --year 2015.25 --format json \
+    >"$work/field2015.json" || fail "the installed magadcs field --model igrf-14 fails with the trees hidden"
+  hidden /usr/bin/env PYTHONPATH="$pydir" PYTHONDONTWRITEBYTECODE=1 /usr/bin/python3 -c '
+import json, sys
+import magadcs
+assert magadcs.__file__.startswith(sys.argv[1]), magadcs.__file__
+e = magadcs.field.Model("igrf-14").ned(-33.9, 18.4, 550e3, 2015.25)
+want = json.load(open(sys.argv[2]))
+got = [e.X_T * 1e9, e.Y_T * 1e9, e.Z_T * 1e9]
+# the same library call; nT from T by the same product as the command line: to the last digit
+assert got == [want["X_nT"], want["Y_nT"], want["Z_nT"]], (got, want)
+print("python: the installed module, igrf-14 at 2015.25:", got)' "$pydir" "$work/field2015.json" ||
+    fail "the installed Python module fails, or disagrees with magadcs field, with the trees hidden"
+else
+  echo "note: no Python module in the install (MAGADCS_PYTHON off)"
+fi
 hidden "$prefix/bin/magadcs" run -o "$work/out/hokiesat" >"$work/run.log" 2>&1 ||
   { cat "$work/run.log"; fail "the installed magadcs run fails with the trees hidden"; }
 for f in report.html cases.json; do [ -s "$work/out/hokiesat/$f" ] || fail "magadcs run wrote no $f"; done
