@@ -44,6 +44,7 @@ add_library(magadcs
   control/modes.cpp
   control/pd.cpp
   determination/wahba.cpp
+  determination/mekf.cpp
   design/riccati.cpp
   design/periodic_riccati.cpp
   design/linear_model.cpp

@@ -43,7 +43,8 @@ add_executable(magadcs_tests
   control/test_robustness.cpp
   hardware/test_coil.cpp
   hardware/test_analysis.cpp
-  determination/test_wahba.cpp)
+  determination/test_wahba.cpp
+  determination/test_mekf.cpp)
 target_include_directories(magadcs_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(magadcs_tests PRIVATE magadcs magadcs_options GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(magadcs_tests PRIVATE
