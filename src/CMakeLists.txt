@@ -38,7 +38,9 @@ add_library(magadcs
   env/surface.cpp
   control/actuation.cpp
   control/controller.cpp
+  control/sensor_noise.cpp
   control/magnetometer.cpp
+  control/gyro.cpp
   control/torquer_drive.cpp
   control/bdot.cpp
   control/modes.cpp

@@ -1,8 +1,6 @@
 // The magnetometer's reading. See magnetometer.hpp.
 #include "magadcs/control/magnetometer.hpp"
 
-#include <Eigen/Geometry>
-#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -40,47 +38,15 @@ void validate(const MagnetometerSpec& s) {
   require(s.coil_coupling_T_per_Am2.allFinite(), "coil_coupling", "is not finite");
 }
 
-std::uint64_t stream_seed(std::uint64_t seed, std::uint64_t stream) {
-  // SplitMix64 (Steele, Lea & Flood, OOPSLA 2014) of the seed, then of the result and the stream
-  auto mix = [](std::uint64_t z) {
-    z += 0x9e3779b97f4a7c15ULL;
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  };
-  return mix(mix(seed) ^ stream);
-}
-
 Magnetometer::Magnetometer(const MagnetometerSpec& spec, double read_period_s, std::uint64_t seed)
-    : spec_(spec), rng_(stream_seed(seed, 0x6d61676e6574ULL /* "magnet" */)), bias_(spec.bias_T) {
+    : spec_(spec), normal_(stream_seed(seed, 0x6d61676e6574ULL /* "magnet" */)), bias_(spec.bias_T) {
   validate(spec_);
   const double Ts = spec_.sample_period_s > 0.0 ? spec_.sample_period_s : read_period_s;
   if (spec_.noise_density_T_rtHz > 0.0 && !(Ts > 0.0))
     throw Error("magnetometer.noise_density: a noisy magnetometer needs a sampled flight computer "
                 "(controller.sample_period_s > 0) or its own magnetometer.sample_period_s");
   sigma_ = spec_.noise_density_T_rtHz > 0.0 ? spec_.noise_density_T_rtHz * std::sqrt(1.0 / (2.0 * Ts)) : 0.0;
-  Eigen::Matrix3d R_sb = Eigen::Matrix3d::Identity();
-  const double phi = spec_.misalignment_rad.norm();
-  if (phi > 0.0)  // Eigen's rotation matrix turns vectors; its transpose maps components (eq. 3.24)
-    R_sb = Eigen::AngleAxisd(phi, spec_.misalignment_rad / phi).toRotationMatrix().transpose();
-  A_ = (Eigen::Vector3d::Ones() + spec_.scale_factor).asDiagonal() * R_sb;
-}
-
-double Magnetometer::normal() {
-  if (has_spare_) {
-    has_spare_ = false;
-    return spare_;
-  }
-  // Marsaglia & Bray (1964): a point uniform in the unit disc, from 53-bit uniforms in (-1, 1)
-  double u, v, s;
-  do {
-    u = 2.0 * (static_cast<double>(rng_() >> 11) * 0x1.0p-53) - 1.0;
-    v = 2.0 * (static_cast<double>(rng_() >> 11) * 0x1.0p-53) - 1.0;
-    s = u * u + v * v;
-  } while (s >= 1.0 || s == 0.0);
-  const double f = std::sqrt(-2.0 * std::log(s) / s);
-  spare_ = v * f, has_spare_ = true;
-  return u * f;
+  A_ = sensor_axes(spec_.scale_factor, spec_.misalignment_rad);
 }
 
 Eigen::Vector3d Magnetometer::read(double t_s, const Eigen::Vector3d& B_body_T, const Eigen::Vector3d& m_coils_Am2) {
@@ -88,18 +54,14 @@ Eigen::Vector3d Magnetometer::read(double t_s, const Eigen::Vector3d& B_body_T, 
     const double dt = t_s - t_last_;
     if (!(dt >= 0.0)) throw Error("magnetometer: read at t = " + format_number(t_s) + " s, before its last reading");
     const double k = spec_.bias_walk_T_rts * std::sqrt(dt);
-    for (int i = 0; i < 3; ++i) bias_[i] += k * normal();
+    for (int i = 0; i < 3; ++i) bias_[i] += k * normal_();
   }
   t_last_ = t_s;
   const Eigen::Vector3d x = B_body_T + spec_.coil_coupling_T_per_Am2 * m_coils_Am2;
   Eigen::Vector3d y = A_ * x + bias_;
   if (sigma_ > 0.0)
-    for (int i = 0; i < 3; ++i) y[i] += sigma_ * normal();
-  for (int i = 0; i < 3; ++i) {
-    y[i] = std::clamp(y[i], -spec_.range_T, spec_.range_T);
-    if (spec_.quantum_T > 0.0) y[i] = spec_.quantum_T * std::nearbyint(y[i] / spec_.quantum_T);
-  }
-  return y;
+    for (int i = 0; i < 3; ++i) y[i] += sigma_ * normal_();
+  return saturate_and_quantise(y, spec_.range_T, spec_.quantum_T);
 }
 
 }  // namespace magadcs::control

@@ -11,16 +11,15 @@
 // The flight software takes the reading's axes for the body's. The bias is b0 plus a random
 // walk, b(t_k) = b(t_(k-1)) + sigma_w sqrt(t_k - t_(k-1)) N(0, I). The noise is white with the
 // density rho over the sensor's bandwidth, half its output rate: sigma = rho sqrt(1 / (2 T_s)).
-// Random numbers come from the run's seed alone (SplitMix64 -> mt19937_64, whose output the C++
-// standard fixes, and Marsaglia's polar method written here rather than std::normal_distribution,
-// whose algorithm each standard library chooses), so a run is reproducible bit for bit on any
-// platform with IEEE doubles.
+// Random numbers come from the run's seed alone (sensor_noise.hpp), so a run is reproducible bit
+// for bit on any platform with IEEE doubles.
 #pragma once
 
 #include <Eigen/Core>
 #include <cstdint>
 #include <limits>
-#include <random>
+
+#include "magadcs/control/sensor_noise.hpp"
 
 namespace magadcs::control {
 
@@ -62,16 +61,9 @@ class Magnetometer {
   MagnetometerSpec spec_;
   Eigen::Matrix3d A_;  // (I + diag(s)) R_sb
   double sigma_;
-  std::mt19937_64 rng_;
-  double spare_ = 0.0;
-  bool has_spare_ = false;
-  double normal();  // N(0, 1), Marsaglia's polar method
+  NormalStream normal_;
   Eigen::Vector3d bias_;
   double t_last_ = std::numeric_limits<double>::quiet_NaN();
 };
-
-// A 64-bit stream seed for part `stream` of a run with seed `seed` (SplitMix64 of the two):
-// distinct streams for distinct parts, and no correlation between neighbouring seeds.
-std::uint64_t stream_seed(std::uint64_t seed, std::uint64_t stream);
 
 }  // namespace magadcs::control
