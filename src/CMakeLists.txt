@@ -41,6 +41,7 @@ add_library(magadcs
   control/sensor_noise.cpp
   control/magnetometer.cpp
   control/gyro.cpp
+  control/sun_sensors.cpp
   control/torquer_drive.cpp
   control/bdot.cpp
   control/modes.cpp
