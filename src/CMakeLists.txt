@@ -42,6 +42,7 @@ add_library(magadcs
   control/magnetometer.cpp
   control/gyro.cpp
   control/sun_sensors.cpp
+  control/vector_camera.cpp
   control/torquer_drive.cpp
   control/bdot.cpp
   control/modes.cpp

@@ -45,6 +45,7 @@ add_executable(magadcs_tests
   hardware/test_analysis.cpp
   control/test_gyro.cpp
   control/test_sun_sensors.cpp
+  control/test_vector_camera.cpp
   determination/test_wahba.cpp
   determination/test_mekf.cpp)
 target_include_directories(magadcs_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

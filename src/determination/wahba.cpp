@@ -1,5 +1,6 @@
 #include "magadcs/determination/wahba.hpp"
 
+#include <Eigen/Geometry>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <cmath>

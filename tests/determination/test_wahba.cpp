@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <limits>
