@@ -7,19 +7,8 @@
 #        (default BUILD_DIR: build/release, then build; the peer needs /usr/bin/python3 with
 #        Debian's python3-numpy and python3-scipy)
 set -euo pipefail
-here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
-root=$(dirname "$here")
-build=${1:-}
-[[ $# -gt 0 ]] && shift
-if [[ -z $build ]]; then
-  for d in "$root/build/release" "$root/build"; do
-    [[ -x $d/bench/bench_control ]] && { build=$d; break; }
-  done
-fi
-[[ -n $build && -x $build/bench/bench_control ]] || { echo "run_control_bench.sh: build bench_control first" >&2; exit 2; }
-json=${BENCH_JSON:-$(mktemp "${TMPDIR:-/tmp}/bench_control.XXXXXX.json")}
-[[ -n ${BENCH_JSON:-} ]] || trap 'rm -f "$json"' EXIT
-"$build/bench/bench_control" --benchmark_out="$json" --benchmark_out_format=json "$@"
+source "$(dirname "${BASH_SOURCE[0]}")/bench_common.sh"
+run_bench_program bench_control "$@"
 /usr/bin/python3 - "$json" <<'PY'
 import json, sys
 doc = json.load(open(sys.argv[1]))
