@@ -37,7 +37,7 @@ void validate(const GyroSpec& s) {
 }
 
 Gyro::Gyro(const GyroSpec& spec, std::uint64_t seed)
-    : spec_(spec), normal_(stream_seed(seed, 0x6779726fULL /* "gyro" */)), bias_(spec.bias_radps) {
+    : spec_(spec), rng_(stream_seed(seed, 0x6779726fULL /* "gyro" */)), bias_(spec.bias_radps) {
   validate(spec_);
   const double dt = spec_.sample_period_s, v = spec_.angle_random_walk_rad_rts, u = spec_.rate_random_walk_rad_s_rts;
   sigma_ = std::sqrt(v * v / dt + u * u * dt / 12.0);
@@ -54,14 +54,14 @@ Eigen::Vector3d Gyro::read(double t_s, const Eigen::Vector3d& w_bi_radps) {
     if (spec_.rate_random_walk_rad_s_rts > 0.0) {
       const double k = spec_.rate_random_walk_rad_s_rts * std::sqrt(dt);
       const Eigen::Vector3d previous = bias_;
-      for (int i = 0; i < 3; ++i) bias_[i] += k * normal_();
+      for (int i = 0; i < 3; ++i) bias_[i] += k * rng_.normal();
       mean_bias = 0.5 * (previous + bias_);
     }
   }
   t_last_ = t_s;
   Eigen::Vector3d y = A_ * (w_bi_radps + mean_bias);
   if (sigma_ > 0.0)
-    for (int i = 0; i < 3; ++i) y[i] += sigma_ * normal_();
+    for (int i = 0; i < 3; ++i) y[i] += sigma_ * rng_.normal();
   return saturate_and_quantise(y, spec_.range_radps, spec_.quantum_radps);
 }
 

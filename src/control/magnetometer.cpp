@@ -39,7 +39,7 @@ void validate(const MagnetometerSpec& s) {
 }
 
 Magnetometer::Magnetometer(const MagnetometerSpec& spec, double read_period_s, std::uint64_t seed)
-    : spec_(spec), normal_(stream_seed(seed, 0x6d61676e6574ULL /* "magnet" */)), bias_(spec.bias_T) {
+    : spec_(spec), rng_(stream_seed(seed, 0x6d61676e6574ULL /* "magnet" */)), bias_(spec.bias_T) {
   validate(spec_);
   const double Ts = spec_.sample_period_s > 0.0 ? spec_.sample_period_s : read_period_s;
   if (spec_.noise_density_T_rtHz > 0.0 && !(Ts > 0.0))
@@ -54,13 +54,13 @@ Eigen::Vector3d Magnetometer::read(double t_s, const Eigen::Vector3d& B_body_T, 
     const double dt = t_s - t_last_;
     if (!(dt >= 0.0)) throw Error("magnetometer: read at t = " + format_number(t_s) + " s, before its last reading");
     const double k = spec_.bias_walk_T_rts * std::sqrt(dt);
-    for (int i = 0; i < 3; ++i) bias_[i] += k * normal_();
+    for (int i = 0; i < 3; ++i) bias_[i] += k * rng_.normal();
   }
   t_last_ = t_s;
   const Eigen::Vector3d x = B_body_T + spec_.coil_coupling_T_per_Am2 * m_coils_Am2;
   Eigen::Vector3d y = A_ * x + bias_;
   if (sigma_ > 0.0)
-    for (int i = 0; i < 3; ++i) y[i] += sigma_ * normal_();
+    for (int i = 0; i < 3; ++i) y[i] += sigma_ * rng_.normal();
   return saturate_and_quantise(y, spec_.range_T, spec_.quantum_T);
 }
 

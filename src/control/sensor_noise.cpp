@@ -7,34 +7,6 @@
 
 namespace magadcs::control {
 
-std::uint64_t stream_seed(std::uint64_t seed, std::uint64_t stream) {
-  // SplitMix64 (Steele, Lea & Flood, OOPSLA 2014) of the seed, then of the result and the stream
-  auto mix = [](std::uint64_t z) {
-    z += 0x9e3779b97f4a7c15ULL;
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  };
-  return mix(mix(seed) ^ stream);
-}
-
-double NormalStream::operator()() {
-  if (has_spare_) {
-    has_spare_ = false;
-    return spare_;
-  }
-  // Marsaglia & Bray (1964): a point uniform in the unit disc, from 53-bit uniforms in (-1, 1)
-  double u, v, s;
-  do {
-    u = 2.0 * (static_cast<double>(rng_() >> 11) * 0x1.0p-53) - 1.0;
-    v = 2.0 * (static_cast<double>(rng_() >> 11) * 0x1.0p-53) - 1.0;
-    s = u * u + v * v;
-  } while (s >= 1.0 || s == 0.0);
-  const double f = std::sqrt(-2.0 * std::log(s) / s);
-  spare_ = v * f, has_spare_ = true;
-  return u * f;
-}
-
 Eigen::Matrix3d sensor_axes(const Eigen::Vector3d& scale_factor, const Eigen::Vector3d& misalignment_rad) {
   Eigen::Matrix3d R_sb = Eigen::Matrix3d::Identity();
   const double phi = misalignment_rad.norm();

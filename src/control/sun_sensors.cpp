@@ -28,7 +28,7 @@ void validate(const SunSensorSpec& s) {
 }
 
 SunSensors::SunSensors(const SunSensorSpec& spec, std::uint64_t seed)
-    : spec_(spec), normal_(stream_seed(seed, 0x637373ULL /* "css" */)) {
+    : spec_(spec), rng_(stream_seed(seed, 0x637373ULL /* "css" */)) {
   validate(spec_);
   for (SunDetector& d : spec_.detectors) d.normal_body.normalize();
 }
@@ -43,7 +43,7 @@ std::vector<double> SunSensors::read(const Eigen::Vector3d& s_body, double sun_f
     const SunDetector& d = spec_.detectors[i];
     const double c = d.normal_body.dot(s);
     double v = c >= std::cos(d.fov_half_angle_rad) && c > 0.0 ? sun_fraction * (1.0 + d.scale_error) * c : 0.0;
-    if (spec_.noise_sigma > 0.0) v += spec_.noise_sigma * normal_();
+    if (spec_.noise_sigma > 0.0) v += spec_.noise_sigma * rng_.normal();
     y[i] = std::max(v, 0.0);
   }
   return y;

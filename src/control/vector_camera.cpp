@@ -30,15 +30,15 @@ void validate(const VectorCameraSpec& s) {
 }
 
 VectorCamera::VectorCamera(const VectorCameraSpec& spec, std::uint64_t seed)
-    : spec_(spec), normal_(stream_seed(seed, 0x63616d657261ULL /* "camera" */)) {
+    : spec_(spec), rng_(stream_seed(seed, 0x63616d657261ULL /* "camera" */)) {
   validate(spec_);
   spec_.boresight_body.normalize();
 }
 
 Eigen::Vector3d VectorCamera::noisy(const Eigen::Vector3d& u, double sigma) {
   if (sigma == 0.0) return u;
-  Eigen::Vector3d e(normal_(), normal_(), normal_());
-  e *= sigma;
+  Eigen::Vector3d e;
+  for (int i = 0; i < 3; ++i) e[i] = sigma * rng_.normal();  // in order: arguments' order is unspecified
   e -= e.dot(u) * u;  // perpendicular: the direction's error, not its length's
   return (u + e).normalized();
 }

@@ -54,7 +54,7 @@ class Gyro {
   GyroSpec spec_;
   Eigen::Matrix3d A_;
   double sigma_;
-  NormalStream normal_;
+  RandomStream rng_;
   Eigen::Vector3d bias_;
   double t_last_ = std::numeric_limits<double>::quiet_NaN();
 };

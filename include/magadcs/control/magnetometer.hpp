@@ -61,7 +61,7 @@ class Magnetometer {
   MagnetometerSpec spec_;
   Eigen::Matrix3d A_;  // (I + diag(s)) R_sb
   double sigma_;
-  NormalStream normal_;
+  RandomStream rng_;
   Eigen::Vector3d bias_;
   double t_last_ = std::numeric_limits<double>::quiet_NaN();
 };

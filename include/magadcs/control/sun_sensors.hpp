@@ -60,7 +60,7 @@ class SunSensors {
 
  private:
   SunSensorSpec spec_;
-  NormalStream normal_;
+  RandomStream rng_;
 };
 
 }  // namespace magadcs::control

@@ -47,7 +47,7 @@ class VectorCamera {
 
  private:
   VectorCameraSpec spec_;
-  NormalStream normal_;
+  RandomStream rng_;
   Eigen::Vector3d noisy(const Eigen::Vector3d& u, double sigma);
 };
 
