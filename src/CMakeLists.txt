@@ -15,6 +15,7 @@ configure_file(${PROJECT_SOURCE_DIR}/include/magadcs/version.hpp.in
                ${PROJECT_BINARY_DIR}/include/magadcs/version.hpp @ONLY)
 
 add_library(magadcs
+  random.cpp
   time/epoch.cpp
   field/model.cpp
   field/geodesy.cpp
@@ -61,6 +62,7 @@ add_library(magadcs
   design/tune.cpp
   design/detumble.cpp
   design/scenario_optimize.cpp
+  design/dispersion.cpp
   hardware/coil.cpp
   hardware/analysis.cpp
   sim/simulator.cpp

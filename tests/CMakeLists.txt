@@ -47,7 +47,8 @@ add_executable(magadcs_tests
   control/test_sun_sensors.cpp
   control/test_vector_camera.cpp
   determination/test_wahba.cpp
-  determination/test_mekf.cpp)
+  determination/test_mekf.cpp
+  design/test_dispersion.cpp)
 target_include_directories(magadcs_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(magadcs_tests PRIVATE magadcs magadcs_options GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(magadcs_tests PRIVATE
