@@ -31,6 +31,17 @@ json floquet_doc(const control::FloquetResult& f) {
           {"liouville_rel_error", f.liouville_rel_error}};
 }
 
+// what both searches report: their cost and Floquet analysis at the start and the result
+template <class R>
+void search_json(json& j, const R& r) {
+  j["cost"] = r.cost;
+  j["cost0"] = r.cost0;
+  j["floquet"] = floquet_doc(r.floquet);
+  j["floquet0"] = floquet_doc(r.floquet0);
+  j["evaluations"] = r.evaluations;
+  j["stop_reason"] = r.stop_reason;
+}
+
 }  // namespace
 
 std::string floquet_json(const control::FloquetResult& f) { return floquet_doc(f).dump(2); }
@@ -102,12 +113,7 @@ std::string optimize_json(const LoadedScenario& ls, const control::ScenarioOptim
     j["Kd"] = matrix_json(r.Kd);
     j["Kp0"] = matrix_json(r.Kp0);
     j["Kd0"] = matrix_json(r.Kd0);
-    j["cost"] = r.cost;
-    j["cost0"] = r.cost0;
-    j["floquet"] = floquet_doc(r.floquet);
-    j["floquet0"] = floquet_doc(r.floquet0);
-    j["evaluations"] = r.evaluations;
-    j["stop_reason"] = r.stop_reason;
+    search_json(j, r);
     return j.dump(2);
   }
   const control::QOptimizeResult& r = *res.lqr;
@@ -118,13 +124,8 @@ std::string optimize_json(const LoadedScenario& ls, const control::ScenarioOptim
   j["q0_diag"] = std::vector<double>(r.q0_diag.data(), r.q0_diag.data() + 6);
   j["K"] = matrix_json(r.K);
   j["K0"] = matrix_json(r.K0);
-  j["cost"] = r.cost;
-  j["cost0"] = r.cost0;
-  j["floquet"] = floquet_doc(r.floquet);
-  j["floquet0"] = floquet_doc(r.floquet0);
-  j["evaluations"] = r.evaluations;
+  search_json(j, r);
   j["iterations"] = r.iterations;
-  j["stop_reason"] = r.stop_reason;
   if (constrained) {
     j["peak_moment_limit_Am2"] = opt.peak_moment_limit_Am2;
     j["constraint"] = r.constraint;
