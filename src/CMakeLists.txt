@@ -66,6 +66,7 @@ add_library(magadcs
   hardware/coil.cpp
   hardware/analysis.cpp
   sim/simulator.cpp
+  sim/estimator.cpp
   io/scenario.cpp
   reproduce/thesis.cpp
   io/results.cpp

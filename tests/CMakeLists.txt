@@ -27,6 +27,7 @@ add_executable(magadcs_tests
   sim/test_reference_scipy.cpp
   sim/test_disturbances.cpp
   sim/test_tle_orbit.cpp
+  sim/test_estimator.cpp
   io/test_scenario.cpp
   io/test_results.cpp
   io/test_scenario_hardware.cpp

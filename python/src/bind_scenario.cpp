@@ -60,47 +60,23 @@ py::tuple simulate(const Scenario& ls, const std::string& model) {
       r = control::simulate_linear(ls->scenario, d, model == "ltv" ? control::LinearKind::ltv : control::LinearKind::lti);
     }
   }
-  std::string head = io::history_csv_header();
+  const bool estimate = !r.history.empty() && r.history.front().estimate.has_value();
+  std::string head = io::history_csv_header(estimate);
   if (!head.empty() && head.back() == '\n') head.pop_back();
   py::list names;
   std::stringstream hs(head);
   for (std::string c; std::getline(hs, c, ',');) names.append(c);
-  const auto ncol = static_cast<std::size_t>(py::len(names));
+  const std::size_t ncol = io::history_columns(estimate);
+  if (static_cast<std::size_t>(py::len(names)) != ncol)
+    throw Error("internal: the history's header names " + std::to_string(py::len(names)) + " columns, not " +
+                std::to_string(ncol));
   const std::size_t n = r.history.size();
   Array h({static_cast<py::ssize_t>(ncol), static_cast<py::ssize_t>(n)});
   double* o = h.mutable_data();
+  std::vector<double> row(ncol);
   for (std::size_t i = 0; i < n; ++i) {
-    const sim::Sample& s = r.history[i];
-    std::size_t c = 0;
-    const auto put = [&](double v) { o[(c++) * n + i] = v; };
-    const auto put3 = [&](const Eigen::Vector3d& v, double scale = 1.0) {
-      for (int k = 0; k < 3; ++k) put(v[k] * scale);
-    };
-    // the columns of io::append_history_row, in its order and with its scale factors
-    put(s.t_s);
-    for (int k = 0; k < 4; ++k) put(s.q_bo.coeffs()[k]);
-    put3(s.euler123_rad, kRad2Deg);
-    put3(s.w_bo_radps);
-    put3(s.w_bi_radps);
-    put3(s.B_body_T, 1e9);
-    put3(s.B_orbit_T, 1e9);
-    put3(s.M_cmd_Am2);
-    put3(s.M_applied_Am2);
-    put3(s.torque_gg_Nm);
-    put3(s.torque_mag_Nm);
-    put(s.pointing_error_rad * kRad2Deg);
-    put(s.body_error_rad * kRad2Deg);
-    put3(s.torque_residual_Nm);
-    put3(s.torque_drag_Nm);
-    put3(s.torque_srp_Nm);
-    put(s.density_kgpm3);
-    put(s.sun_fraction);
-    put(static_cast<double>(s.mode));
-    put3(s.B_measured_body_T, 1e9);
-    put3(s.duty);
-    put(s.coil_power_W);
-    put3(s.B_measurement_error_T, 1e9);
-    if (c != ncol) throw Error("internal: the history has " + std::to_string(c) + " columns, its header " + std::to_string(ncol));
+    io::history_values(r.history[i], row.data());  // the columns of history.csv, in its order and units
+    for (std::size_t c = 0; c < ncol; ++c) o[c * n + i] = row[c];
   }
   return py::make_tuple(io::summary_json(ls->scenario, r, ls->controller->name()), names, h);
 }

@@ -56,7 +56,8 @@ CameraReading VectorCamera::read(const Eigen::Vector3d& s_body, const Eigen::Vec
   CameraReading out;
   if (sun_fraction > 0.0 && angle_between(c, s) <= spec_.fov_half_angle_rad) out.sun_body = noisy(s, spec_.sun_sigma_rad);
   const double rho = std::asin(kEarthRadius_m / r_m);
-  if (std::abs(angle_between(c, d) - rho) <= spec_.fov_half_angle_rad) out.nadir_body = noisy(d, spec_.nadir_sigma_rad);
+  // a visible-light camera finds the limb only while the spacecraft is lit (above)
+  if (sun_fraction > 0.0 && std::abs(angle_between(c, d) - rho) <= spec_.fov_half_angle_rad) out.nadir_body = noisy(d, spec_.nadir_sigma_rad);
   return out;
 }
 

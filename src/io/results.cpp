@@ -37,48 +37,84 @@ constexpr std::size_t kBlockBytes = 64 * 1024;
 
 }  // namespace
 
-const char* history_csv_header() {
-  return "t_s,q1_bo,q2_bo,q3_bo,q4_bo,roll_deg,pitch_deg,yaw_deg,"
-         "w1_bo_radps,w2_bo_radps,w3_bo_radps,w1_bi_radps,w2_bi_radps,w3_bi_radps,"
-         "B1_body_nT,B2_body_nT,B3_body_nT,B1_orbit_nT,B2_orbit_nT,B3_orbit_nT,"
-         "M1_cmd_Am2,M2_cmd_Am2,M3_cmd_Am2,M1_Am2,M2_Am2,M3_Am2,"
-         "g1_gg_Nm,g2_gg_Nm,g3_gg_Nm,g1_mag_Nm,g2_mag_Nm,g3_mag_Nm,pointing_error_deg,body_axes_error_deg,"
-         "g1_residual_Nm,g2_residual_Nm,g3_residual_Nm,g1_drag_Nm,g2_drag_Nm,g3_drag_Nm,g1_srp_Nm,g2_srp_Nm,g3_srp_Nm,"
-         "density_kgpm3,sun_fraction,mode,Bm1_body_nT,Bm2_body_nT,Bm3_body_nT,duty1,duty2,duty3,coil_power_W,"
-         "dBm1_nT,dBm2_nT,dBm3_nT\n";
+std::string history_csv_header(bool estimate) {
+  std::string h =
+      "t_s,q1_bo,q2_bo,q3_bo,q4_bo,roll_deg,pitch_deg,yaw_deg,"
+      "w1_bo_radps,w2_bo_radps,w3_bo_radps,w1_bi_radps,w2_bi_radps,w3_bi_radps,"
+      "B1_body_nT,B2_body_nT,B3_body_nT,B1_orbit_nT,B2_orbit_nT,B3_orbit_nT,"
+      "M1_cmd_Am2,M2_cmd_Am2,M3_cmd_Am2,M1_Am2,M2_Am2,M3_Am2,"
+      "g1_gg_Nm,g2_gg_Nm,g3_gg_Nm,g1_mag_Nm,g2_mag_Nm,g3_mag_Nm,pointing_error_deg,body_axes_error_deg,"
+      "g1_residual_Nm,g2_residual_Nm,g3_residual_Nm,g1_drag_Nm,g2_drag_Nm,g3_drag_Nm,g1_srp_Nm,g2_srp_Nm,g3_srp_Nm,"
+      "density_kgpm3,sun_fraction,mode,Bm1_body_nT,Bm2_body_nT,Bm3_body_nT,duty1,duty2,duty3,coil_power_W,"
+      "dBm1_nT,dBm2_nT,dBm3_nT";
+  if (estimate)
+    h += ",q1_bi_est,q2_bi_est,q3_bi_est,q4_bi_est,att_err1_deg,att_err2_deg,att_err3_deg,"
+         "att_3sig1_deg,att_3sig2_deg,att_3sig3_deg,rate_err1_degps,rate_err2_degps,rate_err3_degps,"
+         "bias_est1_degph,bias_est2_degph,bias_est3_degph,bias_err1_degph,bias_err2_degph,bias_err3_degph,"
+         "bias_3sig1_degph,bias_3sig2_degph,bias_3sig3_degph,nees,vectors";
+  h += '\n';
+  return h;
+}
+
+std::size_t history_columns(bool estimate) { return estimate ? 80 : 56; }
+
+void history_values(const sim::Sample& s, double* out) {
+  std::size_t c = 0;
+  const auto put1 = [&](double v) { out[c++] = v; };
+  const auto put3 = [&](const Eigen::Vector3d& v, double scale = 1.0) {
+    for (int k = 0; k < 3; ++k) put1(v[k] * scale);
+  };
+  put1(s.t_s);
+  for (int k = 0; k < 4; ++k) put1(s.q_bo.coeffs()[k]);
+  put3(s.euler123_rad, kRad2Deg);
+  put3(s.w_bo_radps);
+  put3(s.w_bi_radps);
+  put3(s.B_body_T, 1e9);
+  put3(s.B_orbit_T, 1e9);
+  put3(s.M_cmd_Am2);
+  put3(s.M_applied_Am2);
+  put3(s.torque_gg_Nm);
+  put3(s.torque_mag_Nm);
+  put1(s.pointing_error_rad * kRad2Deg);
+  put1(s.body_error_rad * kRad2Deg);
+  put3(s.torque_residual_Nm);
+  put3(s.torque_drag_Nm);
+  put3(s.torque_srp_Nm);
+  put1(s.density_kgpm3);
+  put1(s.sun_fraction);
+  put1(static_cast<double>(s.mode));
+  put3(s.B_measured_body_T, 1e9);
+  put3(s.duty);
+  put1(s.coil_power_W);
+  put3(s.B_measurement_error_T, 1e9);
+  if (const auto& e = s.estimate) {
+    constexpr double kRadps2Degph = kRad2Deg * 3600.0;
+    for (int k = 0; k < 4; ++k) put1(e->q_bi_est.coeffs()[k]);
+    put3(e->attitude_error_rad, kRad2Deg);
+    put3(e->attitude_3sigma_rad, kRad2Deg);
+    put3(e->rate_error_radps, kRad2Deg);
+    put3(e->bias_est_radps, kRadps2Degph);
+    put3(e->bias_error_radps, kRadps2Degph);
+    put3(e->bias_3sigma_radps, kRadps2Degph);
+    put1(e->nees);
+    put1(static_cast<double>(e->vectors));
+  }
+  if (c != history_columns(s.estimate.has_value()))
+    throw Error("internal: a history row has " + std::to_string(c) + " values, its header " +
+                std::to_string(history_columns(s.estimate.has_value())) + " columns");
 }
 
 void append_history_row(std::string& o, const sim::Sample& s) {
-  o += format_round_trip(s.t_s);
-  const Eigen::Vector4d q = s.q_bo.coeffs();
-  for (int i = 0; i < 4; ++i) put(o, q[i]);
-  put3(o, s.euler123_rad, kRad2Deg);
-  put3(o, s.w_bo_radps);
-  put3(o, s.w_bi_radps);
-  put3(o, s.B_body_T, 1e9);
-  put3(o, s.B_orbit_T, 1e9);
-  put3(o, s.M_cmd_Am2);
-  put3(o, s.M_applied_Am2);
-  put3(o, s.torque_gg_Nm);
-  put3(o, s.torque_mag_Nm);
-  put(o, s.pointing_error_rad * kRad2Deg);
-  put(o, s.body_error_rad * kRad2Deg);
-  put3(o, s.torque_residual_Nm);
-  put3(o, s.torque_drag_Nm);
-  put3(o, s.torque_srp_Nm);
-  put(o, s.density_kgpm3);
-  put(o, s.sun_fraction);
-  o += ',';
-  o += std::to_string(s.mode);
-  put3(o, s.B_measured_body_T, 1e9);
-  put3(o, s.duty);
-  put(o, s.coil_power_W);
-  put3(o, s.B_measurement_error_T, 1e9);
+  double v[80];
+  history_values(s, v);
+  const std::size_t n = history_columns(s.estimate.has_value());
+  o += format_round_trip(v[0]);
+  for (std::size_t i = 1; i < n; ++i) put(o, v[i]);  // integers (mode, vectors) print without a point
   o += '\n';
 }
 
 void write_history_csv(std::ostream& o, const sim::Result& r) {
-  o << history_csv_header();
+  o << history_csv_header(!r.history.empty() && r.history.front().estimate.has_value());
   std::string block;
   for (const auto& s : r.history) {
     append_history_row(block, s);
@@ -175,7 +211,7 @@ ResultsWriter::ResultsWriter(const std::string& dir, const sim::Scenario& sc) : 
     remove_created();
     throw Error(partial_ + ": cannot write: " + why);
   }
-  buf_ = history_csv_header();
+  buf_ = history_csv_header(sc.hardware.estimator.has_value());
   buf_.reserve(2 * kBlockBytes);
   last_write_ = std::chrono::steady_clock::now();
   write_block();

@@ -458,11 +458,184 @@ Eigen::Vector3d per_axis_non_negative(const Reader& rd, const YAML::Node& n, con
   return v;
 }
 
+// hardware.gyro, .sun_sensors, .camera and .estimator: attitude determination in the loop
+// (docs/scenario.md, docs/determination.md). The gyro's sample period is the flight computer's
+// unless given (set once the controller is read).
+void read_determination(const Reader& rd, const YAML::Node& n, sim::Hardware& hw) {
+  const auto checked = [&](const YAML::Node& node, const std::string& P, auto&& validate_spec) {
+    try {
+      validate_spec();
+    } catch (const Error& e) {
+      rd.fail(node, P, e.what());
+    }
+  };
+  constexpr double kDegph = kDeg / 3600.0;  // deg/h -> rad/s
+  if (n["gyro"].IsDefined()) {
+    const YAML::Node g = n["gyro"];
+    const std::string P = "hardware.gyro";
+    rd.keys(g, P,
+            {"arw_deg_per_rth", "rrw_deg_per_h_per_rth", "bias_deg_per_h", "scale_factor", "misalignment_deg",
+             "quantum_deg_per_s", "range_deg_per_s", "sample_period_s"});
+    control::GyroSpec spec;
+    // angle random walk deg/sqrt(h) -> rad/sqrt(s): / 60; rate random walk deg/h/sqrt(h) -> rad/s^(3/2)
+    if (g["arw_deg_per_rth"].IsDefined())
+      spec.angle_random_walk_rad_rts =
+          non_negative(rd, g["arw_deg_per_rth"], P + ".arw_deg_per_rth", "an angle random walk") * kDeg / 60.0;
+    if (g["rrw_deg_per_h_per_rth"].IsDefined())
+      spec.rate_random_walk_rad_s_rts =
+          non_negative(rd, g["rrw_deg_per_h_per_rth"], P + ".rrw_deg_per_h_per_rth", "a rate random walk") * kDegph / 60.0;
+    if (g["bias_deg_per_h"].IsDefined()) spec.bias_radps = per_axis(rd, g["bias_deg_per_h"], P + ".bias_deg_per_h") * kDegph;
+    if (g["scale_factor"].IsDefined()) spec.scale_factor = per_axis(rd, g["scale_factor"], P + ".scale_factor");
+    if (g["misalignment_deg"].IsDefined()) spec.misalignment_rad = rd.vec3(g["misalignment_deg"], P + ".misalignment_deg") * kDeg;
+    if (g["quantum_deg_per_s"].IsDefined())
+      spec.quantum_radps = non_negative(rd, g["quantum_deg_per_s"], P + ".quantum_deg_per_s", "the LSB; 0: not quantised") * kDeg;
+    if (g["range_deg_per_s"].IsDefined()) spec.range_radps = rd.positive(g["range_deg_per_s"], P + ".range_deg_per_s") * kDeg;
+    if (g["sample_period_s"].IsDefined()) spec.sample_period_s = rd.positive(g["sample_period_s"], P + ".sample_period_s");
+    if (spec.sample_period_s > 0.0) checked(g, P, [&] { control::validate(spec); });
+    hw.gyro = spec;
+  }
+  if (n["sun_sensors"].IsDefined()) {
+    const YAML::Node c = n["sun_sensors"];
+    const std::string P = "hardware.sun_sensors";
+    rd.keys(c, P, {"detectors", "noise_sigma", "threshold"});
+    control::SunSensorSpec spec;
+    const YAML::Node d = rd.required(c, P, "detectors");
+    if (!d.IsSequence() || d.size() == 0)
+      rd.fail(d, P + ".detectors", "expected a list of detectors, each {normal: [x, y, z], fov_deg: 90, scale_error: 0}");
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      const std::string Q = P + ".detectors[" + std::to_string(i) + "]";
+      const YAML::Node di = d[i];
+      rd.keys(di, Q, {"normal", "fov_deg", "scale_error"});
+      control::SunDetector det;
+      det.normal_body = rd.vec3(rd.required(di, Q, "normal"), Q + ".normal");
+      if (!(det.normal_body.norm() > 0.0)) rd.fail(di["normal"], Q + ".normal", "has zero length: a detector faces a direction");
+      if (di["fov_deg"].IsDefined()) {
+        const double f = rd.number(di["fov_deg"], Q + ".fov_deg");
+        if (!(f > 0.0 && f <= 180.0))
+          rd.fail(di["fov_deg"], Q + ".fov_deg", "the full field of view must be in (0, 180] deg, not " + format_number(f, 6));
+        det.fov_half_angle_rad = 0.5 * f * kDeg;
+      }
+      if (di["scale_error"].IsDefined()) det.scale_error = rd.number(di["scale_error"], Q + ".scale_error");
+      spec.detectors.push_back(det);
+    }
+    if (c["noise_sigma"].IsDefined())
+      spec.noise_sigma = non_negative(rd, c["noise_sigma"], P + ".noise_sigma", "per reading, of the full-Sun reading");
+    // a detector counts as lit above the threshold: 3 sigma of the noise unless given, so that
+    // the noise alone (in umbra, or a face turned away) lights none
+    spec.threshold = 3.0 * spec.noise_sigma;
+    if (c["threshold"].IsDefined())
+      spec.threshold = non_negative(rd, c["threshold"], P + ".threshold", "a detector counts as lit above it");
+    checked(c, P, [&] { control::validate(spec); });
+    hw.sun_sensors = spec;
+  }
+  if (n["camera"].IsDefined()) {
+    const YAML::Node c = n["camera"];
+    const std::string P = "hardware.camera";
+    rd.keys(c, P, {"boresight", "fov_deg", "sun_sigma_deg", "nadir_sigma_deg"});
+    control::VectorCameraSpec spec;
+    if (c["boresight"].IsDefined()) {
+      spec.boresight_body = rd.vec3(c["boresight"], P + ".boresight");
+      if (!(spec.boresight_body.norm() > 0.0)) rd.fail(c["boresight"], P + ".boresight", "has zero length");
+    }
+    if (c["fov_deg"].IsDefined()) {
+      const double f = rd.number(c["fov_deg"], P + ".fov_deg");
+      if (!(f > 0.0 && f <= 180.0))
+        rd.fail(c["fov_deg"], P + ".fov_deg",
+                "the full field of view must be in (0, 180] deg (HokieSat's: 67), not " + format_number(f, 6));
+      spec.fov_half_angle_rad = 0.5 * f * kDeg;
+    }
+    if (c["sun_sigma_deg"].IsDefined())
+      spec.sun_sigma_rad = non_negative(rd, c["sun_sigma_deg"], P + ".sun_sigma_deg", "the Sun vector's noise") * kDeg;
+    if (c["nadir_sigma_deg"].IsDefined())
+      spec.nadir_sigma_rad = non_negative(rd, c["nadir_sigma_deg"], P + ".nadir_sigma_deg", "the nadir vector's noise") * kDeg;
+    checked(c, P, [&] { control::validate(spec); });
+    hw.camera = spec;
+  }
+  if (n["estimator"].IsDefined()) {
+    const YAML::Node e = n["estimator"];
+    const std::string P = "hardware.estimator";
+    rd.keys(e, P,
+            {"initial_error_deg", "attitude_sigma0_deg", "initial_bias_estimate_deg_per_h", "bias_sigma0_deg_per_h",
+             "initial_rate_error_deg_per_s", "rate_sigma0_deg_per_s", "magnetometer_sigma_deg", "sun_sensor_sigma_deg",
+             "camera_sigma_deg", "field_reference_sigma_deg", "gyro_arw_deg_per_rth", "gyro_rrw_deg_per_h_per_rth",
+             "model_rate_walk_deg_per_s_per_rts", "model_rate_noise_deg_per_rts"});
+    sim::EstimatorSpec spec;
+    const bool gyro = hw.gyro.has_value();
+    // the keys of the other configuration are refused: a gyro's bias, or the gyro-less model's rate
+    const auto only = [&](const char* key, bool ok, const std::string& why) {
+      if (e[key].IsDefined() && !ok) rd.fail(e[key], P + "." + key, why);
+    };
+    const std::string no_gyro = "is for a filter with a gyro (hardware.gyro); this one is gyro-less";
+    const std::string has_gyro = "is for the gyro-less filter; this one reads hardware.gyro";
+    only("initial_bias_estimate_deg_per_h", gyro, no_gyro);
+    only("bias_sigma0_deg_per_h", gyro, no_gyro);
+    only("gyro_arw_deg_per_rth", gyro, no_gyro);
+    only("gyro_rrw_deg_per_h_per_rth", gyro, no_gyro);
+    only("initial_rate_error_deg_per_s", !gyro, has_gyro);
+    only("rate_sigma0_deg_per_s", !gyro, has_gyro);
+    only("model_rate_walk_deg_per_s_per_rts", !gyro, has_gyro);
+    only("model_rate_noise_deg_per_rts", !gyro, has_gyro);
+    if (e["initial_error_deg"].IsDefined()) spec.initial_error_rad = rd.vec3(e["initial_error_deg"], P + ".initial_error_deg") * kDeg;
+    if (e["attitude_sigma0_deg"].IsDefined())
+      spec.attitude_sigma0_rad = rd.number(e["attitude_sigma0_deg"], P + ".attitude_sigma0_deg") * kDeg;
+    if (gyro) {
+      spec.rate_sigma0_radps = 10.0 * kDegph;  // a MEMS gyro's turn-on bias
+      if (e["initial_bias_estimate_deg_per_h"].IsDefined())
+        spec.initial_rate_error_radps = per_axis(rd, e["initial_bias_estimate_deg_per_h"], P + ".initial_bias_estimate_deg_per_h") * kDegph;
+      if (e["bias_sigma0_deg_per_h"].IsDefined())
+        spec.rate_sigma0_radps = rd.number(e["bias_sigma0_deg_per_h"], P + ".bias_sigma0_deg_per_h") * kDegph;
+      // the filter's noise model: the gyro's own unless given
+      spec.gyro_angle_random_walk_rad_rts = hw.gyro->angle_random_walk_rad_rts;
+      spec.gyro_rate_random_walk_rad_s_rts = hw.gyro->rate_random_walk_rad_s_rts;
+      if (e["gyro_arw_deg_per_rth"].IsDefined())
+        spec.gyro_angle_random_walk_rad_rts =
+            non_negative(rd, e["gyro_arw_deg_per_rth"], P + ".gyro_arw_deg_per_rth", "an angle random walk") * kDeg / 60.0;
+      if (e["gyro_rrw_deg_per_h_per_rth"].IsDefined())
+        spec.gyro_rate_random_walk_rad_s_rts =
+            non_negative(rd, e["gyro_rrw_deg_per_h_per_rth"], P + ".gyro_rrw_deg_per_h_per_rth", "a rate random walk") *
+            kDegph / 60.0;
+    } else {
+      if (e["initial_rate_error_deg_per_s"].IsDefined())
+        spec.initial_rate_error_radps = per_axis(rd, e["initial_rate_error_deg_per_s"], P + ".initial_rate_error_deg_per_s") * kDeg;
+      if (e["rate_sigma0_deg_per_s"].IsDefined())
+        spec.rate_sigma0_radps = rd.number(e["rate_sigma0_deg_per_s"], P + ".rate_sigma0_deg_per_s") * kDeg;
+      if (e["model_rate_walk_deg_per_s_per_rts"].IsDefined())
+        spec.rate_walk_radps_rts = non_negative(rd, e["model_rate_walk_deg_per_s_per_rts"],
+                                                P + ".model_rate_walk_deg_per_s_per_rts", "a random walk") * kDeg;
+      if (e["model_rate_noise_deg_per_rts"].IsDefined())
+        spec.rate_noise_rad_rts =
+            non_negative(rd, e["model_rate_noise_deg_per_rts"], P + ".model_rate_noise_deg_per_rts", "a noise density") * kDeg;
+    }
+    const auto sigma = [&](const char* key, double& out) {
+      if (e[key].IsDefined()) out = non_negative(rd, e[key], P + "." + key, "0: the sensor's own") * kDeg;
+    };
+    sigma("magnetometer_sigma_deg", spec.magnetometer_sigma_rad);
+    sigma("sun_sensor_sigma_deg", spec.sun_sensor_sigma_rad);
+    sigma("camera_sigma_deg", spec.camera_sigma_rad);
+    sigma("field_reference_sigma_deg", spec.field_reference_sigma_rad);
+    if (!(spec.attitude_sigma0_rad > 0.0))
+      rd.fail(e["attitude_sigma0_deg"], P + ".attitude_sigma0_deg",
+              "must be > 0: the filter's first covariance must be positive definite");
+    if (!(spec.rate_sigma0_radps > 0.0))
+      rd.fail(gyro ? e["bias_sigma0_deg_per_h"] : e["rate_sigma0_deg_per_s"],
+              P + (gyro ? ".bias_sigma0_deg_per_h" : ".rate_sigma0_deg_per_s"),
+              "must be > 0: the filter's first covariance must be positive definite");
+    checked(e, P, [&] { sim::validate(spec); });
+    hw.estimator = spec;
+  } else {
+    const char* sensor = hw.gyro ? "gyro" : hw.sun_sensors ? "sun_sensors" : hw.camera ? "camera" : nullptr;
+    if (sensor != nullptr)
+      rd.fail(n[sensor], std::string("hardware.") + sensor,
+              "is read by the attitude filter: give hardware.estimator (without one the law is given the true "
+              "attitude and rate)");
+  }
+}
+
 // hardware: the magnetometer and the torquers' drive (docs/scenario.md, docs/hardware_loop.md)
 sim::Hardware read_hardware(const Reader& rd, const YAML::Node& n, const sim::Scenario& sc,
                             const std::string& base_dir) {
   sim::Hardware hw;
-  rd.keys(n, "hardware", {"magnetometer", "torquers", "flight_field"});
+  rd.keys(n, "hardware", {"magnetometer", "torquers", "flight_field", "gyro", "sun_sensors", "camera", "estimator"});
   if (n["flight_field"].IsDefined()) {
     const YAML::Node f = n["flight_field"];
     const std::string P = "hardware.flight_field";
@@ -593,6 +766,7 @@ sim::Hardware read_hardware(const Reader& rd, const YAML::Node& n, const sim::Sc
     }
     hw.torquers = spec;
   }
+  read_determination(rd, n, hw);
   return hw;
 }
 
@@ -1197,6 +1371,23 @@ LoadedScenario parse_scenario(const std::string& text, const std::string& source
       rd.fail(hw["magnetometer"]["sample_period_s"], "hardware.magnetometer.sample_period_s",
               format_number(m.sample_period_s, 6) + " s is longer than the flight computer's period " +
                   format_number(period, 6) + " s (" + period_key + "): it could not give a reading every cycle");
+  }
+  if (sc.hardware.estimator && period == 0.0)
+    rd.fail(hw["estimator"], "hardware.estimator", "the attitude filter runs on a sampled flight computer: give " + period_key);
+  if (sc.hardware.gyro) {
+    control::GyroSpec& g = *sc.hardware.gyro;
+    if (g.sample_period_s == 0.0) {
+      g.sample_period_s = period;  // the flight computer's
+      try {
+        control::validate(g);
+      } catch (const Error& e) {
+        rd.fail(hw["gyro"], "hardware.gyro", e.what());
+      }
+    } else if (std::abs(g.sample_period_s - period) > 1e-9 * period) {
+      rd.fail(hw["gyro"]["sample_period_s"], "hardware.gyro.sample_period_s",
+              format_number(g.sample_period_s, 6) + " s differs from the flight computer's period " +
+                  format_number(period, 6) + " s (" + period_key + "): the filter reads the gyro once a cycle");
+    }
   }
   if (period > 0.0 && sc.integrator.method == sim::Integrator::rk4 && period < sc.integrator.step_s * (1.0 - 1e-12))
     rd.fail(period_node, period_key,

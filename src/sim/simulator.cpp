@@ -171,6 +171,26 @@ void validate_hardware(const Scenario& sc, double period) {
             "the flight software's field model is evaluated by a sampled flight computer: give the controller a "
             "sample period (controller.sample_period_s)");
   }
+  const bool sensors = hw.gyro || hw.sun_sensors || hw.camera;
+  require(!sensors || hw.estimator,
+          std::string("hardware.") + (hw.gyro ? "gyro" : hw.sun_sensors ? "sun_sensors" : "camera") +
+              " is read by the attitude filter: give hardware.estimator (without one the law is given the true "
+              "attitude and rate)");
+  if (hw.estimator) {
+    validate(*hw.estimator);
+    require(period > 0.0,
+            "the attitude filter (hardware.estimator) runs on a sampled flight computer: give the controller a "
+            "sample period (controller.sample_period_s)");
+    if (hw.gyro) {
+      control::validate(*hw.gyro);
+      require(std::abs(hw.gyro->sample_period_s - period) <= 1e-9 * period,
+              "gyro.sample_period_s " + format_number(hw.gyro->sample_period_s, 6) +
+                  " s differs from the flight computer's period " + format_number(period, 6) +
+                  " s: the filter reads the gyro once a cycle");
+    }
+    if (hw.sun_sensors) control::validate(*hw.sun_sensors);
+    if (hw.camera) control::validate(*hw.camera);
+  }
   if (period > 0.0 && sc.integrator.method == Integrator::rk4)
     require(period >= sc.integrator.step_s * (1.0 - 1e-12),
             "the controller's sample period " + format_number(period, 6) + " s is shorter than the RK4 step " +
@@ -305,12 +325,24 @@ Result run(const Scenario& sc, const control::Controller& controller, SampleSink
   std::optional<FlightCycle> cycle;
   std::optional<control::TorquerDrive> drive;
   std::optional<control::Magnetometer> magnetometer;
+  std::optional<FlightEstimator> estimator;
   if (!plant.continuous()) {
     cycle.emplace(period, torquers);
     drive.emplace(torquers, sc.spacecraft.limits);
     plant.use_drive(&*drive, drive->dynamic() && sc.integrator.method != Integrator::rk4);
     if (sc.hardware.magnetometer && !sc.hardware.magnetometer->ideal())
       magnetometer.emplace(*sc.hardware.magnetometer, period, sc.seed);
+    if (const auto& es = sc.hardware.estimator) {
+      // the magnetometer's white noise and its LSB's (uniform: q^2 / 12) per axis
+      const double q = magnetometer ? sc.hardware.magnetometer->quantum_T : 0.0;
+      const double sigma_T = magnetometer ? std::hypot(magnetometer->noise_sigma_T(), q / std::sqrt(12.0)) : 0.0;
+      estimator.emplace(*es, sc.hardware.gyro, sc.hardware.sun_sensors, sc.hardware.camera, sigma_T,
+                        sc.spacecraft.inertia, sc.epoch, sc.duration_s,
+                        sc.environment.shadow == ShadowModel::conical       ? parts::Shadow::conical
+                        : sc.environment.shadow == ShadowModel::cylindrical ? parts::Shadow::cylindrical
+                                                                            : parts::Shadow::none,
+                        sc.seed);
+    }
   } else if (sc.hardware.torquers) {
     drive.emplace(torquers, sc.spacecraft.limits);  // for the power of a continuous law's moment
   }
@@ -347,20 +379,40 @@ Result run(const Scenario& sc, const control::Controller& controller, SampleSink
     control::Measurement m;
     plant.measurement(t, x, m);
     const Eigen::Vector3d B_true = m.B_body_T;
+    const Quaternion q_bi = Quaternion(x[0], x[1], x[2], x[3]).normalized();
+    std::optional<Eigen::Vector3d> B_model_eci;
     if (const auto& ff = sc.hardware.flight_field) {
-      // the flight software's model at the true position, in body axes by the true attitude
+      // the flight software's model at the true position (in body axes by the true attitude, or
+      // by the estimate's where there is an estimator)
       const double th = theta0 + sc.field.earth_rate_radps * t, c = std::cos(th), s = std::sin(th);
       const Eigen::Vector3d r(x[7], x[8], x[9]);
       const Eigen::Vector3d r_e(c * r.x() + s * r.y(), -s * r.x() + c * r.y(), r.z());  // ECI -> ECEF
       const double year = ff->frozen_year ? *ff->frozen_year : sc.epoch.decimal_year() + t / (365.25 * 86400.0);
       const Eigen::Vector3d B_e = ff->model->ecef(year, r_e, ff->options);
-      const Eigen::Vector3d B_i(c * B_e.x() - s * B_e.y(), s * B_e.x() + c * B_e.y(), B_e.z());
-      m.B_model_body_T = Quaternion(x[0], x[1], x[2], x[3]).normalized().matrix() * B_i;
+      B_model_eci = Eigen::Vector3d(c * B_e.x() - s * B_e.y(), s * B_e.x() + c * B_e.y(), B_e.z());
+      m.B_model_body_T = q_bi.matrix() * *B_model_eci;
     }
     const Eigen::Vector3d m_coils = coil_moment_now();
     if (magnetometer) m.B_body_T = magnetometer->read(t, m.B_body_T, m_coils);
     B_read = m.B_body_T;
     B_read_error = m.B_body_T - B_true;
+    if (estimator) {
+      // the law acts on the estimate (sim/estimator.hpp); the filter's reference field is the
+      // flight model's where there is one, else the truth's
+      EstimatorInputs in;
+      in.t_s = t;
+      in.q_bi = q_bi;
+      in.w_bi_radps = m.w_bi_radps;
+      in.r_eci_m = Eigen::Vector3d(x[7], x[8], x[9]);
+      in.v_eci_mps = Eigen::Vector3d(x[10], x[11], x[12]);
+      in.B_body_read_T = m.B_body_T;
+      in.B_ref_eci_T = B_model_eci ? *B_model_eci : Eigen::Vector3d(q_bi.matrix().transpose() * B_true);
+      in.B_model_eci_T = B_model_eci;
+      in.mu_m3ps2 = sc.mu;
+      const Eigen::Vector3d dBdt = m.dBdt_body_Tps;
+      m = estimator->cycle(in);
+      m.dBdt_body_Tps = dBdt;
+    }
     Eigen::Vector3d cmd;
     try {
       cmd = ctrl->command(m);
@@ -370,6 +422,7 @@ Result run(const Scenario& sc, const control::Controller& controller, SampleSink
                   (magnetometer ? ", from the magnetometer, hardware.magnetometer" : "") + "): " + e.what());
     }
     drive->switch_to(t, drive->target(limited ? control::apply_limits(cmd, sc.spacecraft.limits) : cmd), m_coils);
+    if (estimator) estimator->applied(drive->target());
     plant.set_command(cmd, drive->target());
     plant.hold_applied(drive->target());
     period_target = drive->target();
@@ -399,6 +452,7 @@ Result run(const Scenario& sc, const control::Controller& controller, SampleSink
     s.mode = mode;
     s.B_measured_body_T = cycle ? B_read : s.B_body_T;
     s.B_measurement_error_T = cycle ? B_read_error : Eigen::Vector3d::Zero();
+    if (estimator) s.estimate = estimator->record();
     if (drive && cycle) {
       // the period's duty and its mean power
       s.duty = drive->duty_of(period_target);

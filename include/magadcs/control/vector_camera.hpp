@@ -8,7 +8,9 @@
 //  - the Sun is seen where angle(c, s) <= alpha and the spacecraft is not in umbra (Sun
 //    fraction > 0);
 //  - nadir is found from the horizon, which the camera sees where the Earth's limb, a circle
-//    of angular radius rho about d, crosses the field of view: |angle(c, d) - rho| <= alpha.
+//    of angular radius rho about d, crosses the field of view: |angle(c, d) - rho| <= alpha,
+//    and the spacecraft is not in umbra (a visible-light camera: the limb below an eclipsed
+//    spacecraft is the night side's, and it reports nothing there).
 // Each vector seen carries white noise perpendicular to it with sigma per axis [rad] (QUEST's
 // measurement model, determination/wahba.hpp), from the run's seed (stream "camera").
 #pragma once
@@ -44,6 +46,7 @@ class VectorCamera {
   // r_m: the distance from the Earth's centre (above the Earth's radius 6378.137 km);
   // sun_fraction in [0, 1].
   CameraReading read(const Eigen::Vector3d& s_body, const Eigen::Vector3d& nadir_body, double r_m, double sun_fraction);
+  [[nodiscard]] const VectorCameraSpec& spec() const { return spec_; }
 
  private:
   VectorCameraSpec spec_;

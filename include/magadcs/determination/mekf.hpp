@@ -54,6 +54,9 @@ class Mekf {
 
   [[nodiscard]] const Quaternion& q_br() const { return q_; }
   [[nodiscard]] const Eigen::Vector3d& bias_radps() const { return b_; }
+  // Sets the bias estimate, the covariance unchanged: the gyro-less filter moves the estimated
+  // error of its model's rate into the model (sim/estimator.hpp) and zeroes it here.
+  void set_bias(const Eigen::Vector3d& b_radps) { b_ = b_radps; }
   [[nodiscard]] const Matrix6d& P() const { return P_; }
   // The rate estimate at the last propagation: w_meas - bias
   [[nodiscard]] const Eigen::Vector3d& w_br_radps() const { return w_; }

@@ -13,9 +13,14 @@ namespace magadcs::io {
 // history.csv: one row per output sample; the header names every column with its unit and
 // frame. Every number is in its shortest round-trip form (it reads back as the same double).
 void write_history_csv(std::ostream& out, const sim::Result& r);
-// Its header line and one row (with the line end), appended to out.
-const char* history_csv_header();
+// Its header line (with the estimator's columns where the run had one: Sample::estimate) and
+// one row (with the line end), appended to out.
+std::string history_csv_header(bool estimate = false);
 void append_history_row(std::string& out, const sim::Sample& s);
+// The row's numbers in the header's order and units (the Python module's history): out holds
+// history_columns(s.estimate.has_value()) values.
+std::size_t history_columns(bool estimate);
+void history_values(const sim::Sample& s, double* out);
 // The summary and the scenario's name as JSON.
 std::string summary_json(const sim::Scenario& sc, const sim::Result& r, const std::string& controller);
 

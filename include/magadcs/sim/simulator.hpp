@@ -35,6 +35,7 @@
 #include "magadcs/field/model.hpp"
 #include "magadcs/orbit/elements.hpp"
 #include "magadcs/orbit/tle.hpp"
+#include "magadcs/sim/estimator.hpp"
 #include "magadcs/time/epoch.hpp"
 
 namespace magadcs::sim {
@@ -96,6 +97,13 @@ struct Hardware {
     std::optional<double> frozen_year;  // the decimal year its coefficients are evaluated at
   };
   std::optional<FlightField> flight_field;
+  // Attitude determination in the loop (sim/estimator.hpp, docs/determination.md): with an
+  // estimator the law acts on the filter's estimate from these sensors and the magnetometer;
+  // without one it is given the true attitude and rate, and the sensors are not read.
+  std::optional<control::GyroSpec> gyro;
+  std::optional<control::SunSensorSpec> sun_sensors;
+  std::optional<control::VectorCameraSpec> camera;
+  std::optional<EstimatorSpec> estimator;
 };
 
 enum class Integrator { rk4, dopri5, rkf78 };
@@ -189,6 +197,8 @@ struct Sample {
   Eigen::Vector3d B_measurement_error_T = Eigen::Vector3d::Zero();
   Eigen::Vector3d duty = Eigen::Vector3d::Zero();
   double coil_power_W = 0.0;
+  // the estimator's at its last cycle (Hardware::estimator), else empty
+  std::optional<EstimateRecord> estimate;
 };
 
 struct ModeChange {
