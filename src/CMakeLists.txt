@@ -63,6 +63,7 @@ add_library(magadcs
   design/detumble.cpp
   design/scenario_optimize.cpp
   design/dispersion.cpp
+  design/campaign_stats.cpp
   hardware/coil.cpp
   hardware/analysis.cpp
   sim/simulator.cpp
@@ -70,6 +71,7 @@ add_library(magadcs
   reproduce/thesis.cpp
   io/results.cpp
   io/design_json.cpp
+  io/campaign_json.cpp
   ${builtin_cpp}
   ${report_cpp})
 target_include_directories(magadcs
