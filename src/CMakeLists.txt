@@ -94,3 +94,7 @@ target_link_libraries(magadcs PUBLIC Eigen3::Eigen $<BUILD_INTERFACE:magadcs_opt
 # -fno-math-errno: the library never reads errno, and with it set every std::sqrt carries a
 # compare and a branch to the libm call that would set it (the simulator's hot path has eight).
 target_compile_options(magadcs PRIVATE -fopenmp-simd -fno-math-errno)
+# The campaign statistics reproduce numpy's histogram edges and percentiles to the bit (a value
+# on an edge falls in the bin numpy puts it in): no fused multiply-adds, which -march=native
+# would otherwise let the compiler form from first + i * step.
+set_source_files_properties(design/campaign_stats.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

@@ -30,6 +30,7 @@ add_executable(magadcs_tests
   io/test_scenario.cpp
   io/test_results.cpp
   io/test_scenario_hardware.cpp
+  io/test_campaign_json.cpp
   control/test_control.cpp
   control/test_riccati.cpp
   control/test_periodic_riccati.cpp
@@ -48,7 +49,8 @@ add_executable(magadcs_tests
   control/test_vector_camera.cpp
   determination/test_wahba.cpp
   determination/test_mekf.cpp
-  design/test_dispersion.cpp)
+  design/test_dispersion.cpp
+  design/test_campaign_stats.cpp)
 target_include_directories(magadcs_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(magadcs_tests PRIVATE magadcs magadcs_options GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(magadcs_tests PRIVATE
