@@ -10,6 +10,9 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${thesis_table} $
 include(${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake)
 set(report_cpp ${CMAKE_CURRENT_BINARY_DIR}/report_script.cpp)
 magadcs_embed_text(${report_cpp} kMakeReportPy ${PROJECT_SOURCE_DIR}/tools/report/make_report.py)
+# and the campaign's (io::write_campaign_report, tools/report/campaign_report.py), the same way
+set(campaign_report_cpp ${CMAKE_CURRENT_BINARY_DIR}/campaign_report_script.cpp)
+magadcs_embed_text(${campaign_report_cpp} kCampaignReportPy ${PROJECT_SOURCE_DIR}/tools/report/campaign_report.py)
 
 configure_file(${PROJECT_SOURCE_DIR}/include/magadcs/version.hpp.in
                ${PROJECT_BINARY_DIR}/include/magadcs/version.hpp @ONLY)
@@ -72,8 +75,10 @@ add_library(magadcs
   io/results.cpp
   io/design_json.cpp
   io/campaign_json.cpp
+  io/campaign_report.cpp
   ${builtin_cpp}
-  ${report_cpp})
+  ${report_cpp}
+  ${campaign_report_cpp})
 target_include_directories(magadcs
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>

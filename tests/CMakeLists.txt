@@ -31,6 +31,7 @@ add_executable(magadcs_tests
   io/test_results.cpp
   io/test_scenario_hardware.cpp
   io/test_campaign_json.cpp
+  io/test_campaign_report.cpp
   control/test_control.cpp
   control/test_riccati.cpp
   control/test_periodic_riccati.cpp

@@ -39,6 +39,17 @@ double number(const json& v, const std::string& where) {
   return v.get<double>();
 }
 
+// a word for a POSIX shell: as it is where it holds only safe characters, else in single quotes
+std::string shell_word(const std::string& s) {
+  if (!s.empty() &&
+      s.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_-./=:@%+,") ==
+          std::string::npos)
+    return s;
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
 }  // namespace
 
 CampaignTable parse_campaign_json(const std::string& text, const std::string& source) {
@@ -172,11 +183,11 @@ json campaign_statistics_json(const CampaignTable& t, const CampaignStatisticsOp
     json worst = json::array();
     for (std::size_t i : control::largest(x, o.worst)) {
       const CampaignRun& r = *done[i];
-      worst.push_back(
-          {{"index", r.index},
-           {"value", x[i]},
-           {"dispersed", r.dispersed},
-           {"rerun", "magadcs campaign rerun " + o.campaign_dir + " --run " + std::to_string(r.index)}});
+      worst.push_back({{"index", r.index},
+                       {"value", x[i]},
+                       {"dispersed", r.dispersed},
+                       {"rerun", "magadcs campaign rerun " + shell_word(o.campaign_dir) + " --run " +
+                                     std::to_string(r.index)}});
     }
     f["worst"] = worst;
     json corr = json::object();
@@ -186,6 +197,20 @@ json campaign_statistics_json(const CampaignTable& t, const CampaignStatisticsOp
     }
     f["spearman"] = corr;
     figures[name] = f;
+  }
+
+  // which dispersion drives the failures: Spearman of each key with the failed runs' indicator
+  // (1 failed, 0 finished) over all runs
+  json drivers = json::object();
+  for (const std::string& k : keys) {
+    std::vector<double> failed, value;
+    for (const CampaignRun& r : t.runs) {
+      failed.push_back(r.failure ? 1.0 : 0.0);
+      const auto it = r.dispersed.find(k);
+      value.push_back(it == r.dispersed.end() ? kNaN : it->second);
+    }
+    const control::Correlation c = control::spearman(failed, value);
+    drivers[k] = {{"n", c.n}, {"rho", number_or_null(c.rho)}, {"p_value", number_or_null(c.p_value)}};
   }
 
   json doc;
@@ -200,7 +225,7 @@ json campaign_statistics_json(const CampaignTable& t, const CampaignStatisticsOp
       {"histogram", "numpy.histogram_bin_edges, bins auto (min of Freedman-Diaconis and Sturges)"},
       {"correlation", "Spearman rho (mean ranks for ties), p-value by Student's t, n - 2 dof"}};
   doc["dispersed_keys"] = keys;
-  doc["failures"] = {{"count", t.runs.size() - done.size()}, {"reasons", failures}};
+  doc["failures"] = {{"count", t.runs.size() - done.size()}, {"reasons", failures}, {"spearman", drivers}};
   doc["figures"] = figures;
   return doc;
 }

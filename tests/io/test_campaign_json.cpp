@@ -65,6 +65,13 @@ TEST(CampaignJson, ReadsTheTableAndGivesItsStatistics) {
   EXPECT_DOUBLE_EQ(st["spearman"]["residual_dipole_Am2"]["rho"].get<double>(), 1.0);
   EXPECT_EQ(st["spearman"]["residual_dipole_Am2"]["n"], 3);
   EXPECT_EQ(s["figures"]["peak_moment_Am2"]["n"], 4);
+  // the failure (run 3) had the largest dipole: rho of the indicator with it is positive
+  EXPECT_GT(s["failures"]["spearman"]["residual_dipole_Am2"]["rho"].get<double>(), 0.5);
+  EXPECT_EQ(s["failures"]["spearman"]["residual_dipole_Am2"]["n"], 5);
+  // a folder with a space and a quote, quoted for the shell
+  o.campaign_dir = "my runs/it's";
+  EXPECT_EQ(campaign_statistics_json(t, o)["figures"]["settling_time_s"]["worst"][0]["rerun"],
+            "magadcs campaign rerun 'my runs/it'\\''s' --run 7");
 }
 
 TEST(CampaignJson, BadInputIsRefusedNamingTheSourceAndField) {

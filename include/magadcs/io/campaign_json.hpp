@@ -53,7 +53,9 @@ struct CampaignStatisticsOptions {
 // with their intervals, histogram, ECDF, the worst runs (largest values: index, value, their
 // dispersed values, the command that reruns them), the runs where it is undefined, and its
 // Spearman correlation with each dispersed key. Runs that failed take part in no figure; they
-// are counted and their reasons grouped under "failures". Throws Error for a confidence outside
+// are counted and their reasons grouped under "failures", with the Spearman correlation of each
+// key with the failure indicator (1 failed, 0 not): which dispersion drives the failures. The
+// rerun commands quote campaign_dir for a POSIX shell where it needs it. Throws Error for a confidence outside
 // (0, 1) or a percentile outside [0, 100].
 nlohmann::json campaign_statistics_json(const CampaignTable& t, const CampaignStatisticsOptions& o = {});
 
