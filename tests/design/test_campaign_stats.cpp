@@ -282,6 +282,11 @@ TEST(CampaignStats, SmallCampaignsLeaveTheBoundOpen) {
   EXPECT_FALSE(order_statistic_interval(5, 50.0, 0.95).lower_rank.has_value());
   EXPECT_EQ(order_statistic_interval(6, 50.0, 0.95).lower_rank, std::optional<std::size_t>(1));
   EXPECT_EQ(order_statistic_interval(6, 50.0, 0.95).upper_rank, std::optional<std::size_t>(6));
+  // the runs needed to bound the upper percentiles from above at 95 %: q^n <= 0.025
+  EXPECT_FALSE(order_statistic_interval(367, 99.0, 0.95).upper_rank.has_value());
+  EXPECT_EQ(order_statistic_interval(368, 99.0, 0.95).upper_rank, std::optional<std::size_t>(368));
+  EXPECT_FALSE(order_statistic_interval(1227, 99.7, 0.95).upper_rank.has_value());
+  EXPECT_EQ(order_statistic_interval(1228, 99.7, 0.95).upper_rank, std::optional<std::size_t>(1228));
   // the p0 and p100 ends: one side only
   EXPECT_FALSE(order_statistic_interval(100, 0.0, 0.95).lower_rank.has_value());
   EXPECT_EQ(order_statistic_interval(100, 0.0, 0.95).upper_rank, std::optional<std::size_t>(1));
