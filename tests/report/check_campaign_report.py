@@ -10,7 +10,6 @@ below 0.2 in size). Prints what it measured; exits 1 naming the first failure.
 """
 
 import json
-import math
 import os
 import sys
 
