@@ -28,6 +28,7 @@ namespace fs = std::filesystem;
 // where it could not start or did not exit (a signal).
 int run_quietly(const std::vector<std::string>& args) {
   std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   posix_spawn_file_actions_t fa;
