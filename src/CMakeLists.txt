@@ -10,6 +10,9 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${thesis_table} $
 include(${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake)
 set(report_cpp ${CMAKE_CURRENT_BINARY_DIR}/report_script.cpp)
 magadcs_embed_text(${report_cpp} kMakeReportPy ${PROJECT_SOURCE_DIR}/tools/report/make_report.py)
+# and the campaign's (io::write_campaign_report, tools/report/campaign_report.py), the same way
+set(campaign_report_cpp ${CMAKE_CURRENT_BINARY_DIR}/campaign_report_script.cpp)
+magadcs_embed_text(${campaign_report_cpp} kCampaignReportPy ${PROJECT_SOURCE_DIR}/tools/report/campaign_report.py)
 
 configure_file(${PROJECT_SOURCE_DIR}/include/magadcs/version.hpp.in
                ${PROJECT_BINARY_DIR}/include/magadcs/version.hpp @ONLY)
@@ -63,6 +66,7 @@ add_library(magadcs
   design/detumble.cpp
   design/scenario_optimize.cpp
   design/dispersion.cpp
+  design/campaign_stats.cpp
   hardware/coil.cpp
   hardware/analysis.cpp
   sim/simulator.cpp
@@ -71,8 +75,11 @@ add_library(magadcs
   reproduce/thesis.cpp
   io/results.cpp
   io/design_json.cpp
+  io/campaign_json.cpp
+  io/campaign_report.cpp
   ${builtin_cpp}
-  ${report_cpp})
+  ${report_cpp}
+  ${campaign_report_cpp})
 target_include_directories(magadcs
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
@@ -93,3 +100,7 @@ target_link_libraries(magadcs PUBLIC Eigen3::Eigen $<BUILD_INTERFACE:magadcs_opt
 # -fno-math-errno: the library never reads errno, and with it set every std::sqrt carries a
 # compare and a branch to the libm call that would set it (the simulator's hot path has eight).
 target_compile_options(magadcs PRIVATE -fopenmp-simd -fno-math-errno)
+# The campaign statistics reproduce numpy's histogram edges and percentiles to the bit (a value
+# on an edge falls in the bin numpy puts it in): no fused multiply-adds, which -march=native
+# would otherwise let the compiler form from first + i * step.
+set_source_files_properties(design/campaign_stats.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
