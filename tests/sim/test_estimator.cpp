@@ -76,6 +76,8 @@ TEST(EstimatorLoop, IdealSensorsMatchTheTrueStateRun) {
     worst_est = std::max(worst_est, est.history[i].estimate->attitude_error_rad.norm());
 
   }
+  std::cout << "[ measured ] ideal loop against the true state: " << worst << " rad; the estimate's error "
+            << worst_est << " rad\n";
   EXPECT_LT(worst, 1e-9);
   EXPECT_LT(worst_est, 1e-9);
   EXPECT_FALSE(truth.history.back().estimate.has_value());
