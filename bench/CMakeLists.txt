@@ -37,7 +37,7 @@ target_compile_definitions(bench_field PRIVATE MAGADCS_SHARED_DIR="${MAGADCS_SHA
 # The simulator beside scipy_sim.py and octave_sim.m (shared/peers); run_sim_bench.sh prints ratios.
 add_executable(bench_sim bench_sim.cpp)
 target_link_libraries(bench_sim PRIVATE magadcs magadcs_options benchmark::benchmark)
-target_compile_definitions(bench_sim PRIVATE MAGADCS_SHARED_DIR="${MAGADCS_SHARED_DIR}")
+target_compile_definitions(bench_sim PRIVATE MAGADCS_SHARED_DIR="${MAGADCS_SHARED_DIR}" MAGADCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The Floquet check and the Nelder-Mead Q optimisation beside peers/floquet_scipy.py;
 # run_control_bench.sh prints the ratios.

@@ -24,6 +24,7 @@
 #include "magadcs/orbit/tle.hpp"
 #include "magadcs/field/loaders.hpp"
 #include "magadcs/orbit/elements.hpp"
+#include "magadcs/io/scenario.hpp"
 #include "magadcs/sim/simulator.hpp"
 
 namespace {
@@ -131,6 +132,30 @@ void BM_magadcs_rk4_1s_dipole_hardware_loop(benchmark::State& state) {
   run_magadcs(state, sc, law);
 }
 BENCHMARK(BM_magadcs_rk4_1s_dipole_hardware_loop)->Unit(benchmark::kMillisecond);
+
+// Attitude determination in the loop (docs/determination.md): HokieSat's day of
+// examples/hokiesat_determination.yaml (the thesis's LQR at 1 Hz, RK4 at 1 s, its IGRF table
+// to degree 10) with the App. A.3 sensors (magnetometer, Sun and horizon camera, six coarse Sun
+// sensors, gyros) and the MEKF, beside the same day on the true state in the same run. The bound
+// of the issue: under 0.2 s a day.
+io::LoadedScenario hokiesat_determination(bool with_estimator) {
+  io::LoadedScenario ls = io::load_scenario(std::string(MAGADCS_SOURCE_DIR) + "/examples/hokiesat_determination.yaml");
+  ls.scenario.duration_s = 86400.0;
+  ls.scenario.output_step_s = 60.0;
+  ls.scenario.settling = sim::Settling{};
+  if (!with_estimator) ls.scenario.hardware = sim::Hardware{};
+  return ls;
+}
+void BM_magadcs_rk4_1s_hokiesat_true_state(benchmark::State& state) {
+  const io::LoadedScenario ls = hokiesat_determination(false);
+  run_magadcs(state, ls.scenario, *ls.controller);
+}
+BENCHMARK(BM_magadcs_rk4_1s_hokiesat_true_state)->Unit(benchmark::kMillisecond);
+void BM_magadcs_rk4_1s_hokiesat_determination(benchmark::State& state) {
+  const io::LoadedScenario ls = hokiesat_determination(true);
+  run_magadcs(state, ls.scenario, *ls.controller);
+}
+BENCHMARK(BM_magadcs_rk4_1s_hokiesat_determination)->Unit(benchmark::kMillisecond);
 
 // The same day with the environment's torques all on (sim::Environment): drag in the
 // Harris-Priester atmosphere with its bulge, solar radiation pressure, conical eclipses, on a

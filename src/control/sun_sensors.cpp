@@ -70,7 +70,10 @@ std::optional<SunDirection> SunSensors::direction(const std::vector<double>& y, 
   };
   if (lit == 0) return none("no detector is lit (eclipse, or the Sun outside every field of view)");
   // independent normals: N^T N well conditioned (its smallest eigenvalue against its largest)
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(NtN);
+  // (the closed form of a 3x3's eigenvalues: a tenth of the iterative solver's time, and exact
+  // enough for a test at 1e-6)
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(NtN, Eigen::EigenvaluesOnly);
   if (lit < 3 || es.eigenvalues()[0] < 1e-6 * es.eigenvalues()[2])
     return none(std::to_string(lit) + " lit detector" + (lit == 1 ? "" : "s") +
                 " without three independent normals: the direction is not determined");
@@ -81,7 +84,9 @@ std::optional<SunDirection> SunSensors::direction(const std::vector<double>& y, 
   const Eigen::Vector3d s = v / vn;
   const Eigen::Matrix3d Pperp = Eigen::Matrix3d::Identity() - s * s.transpose();
   const Eigen::Matrix3d C = spec_.noise_sigma * spec_.noise_sigma * Pperp * inv * Pperp / (vn * vn);
-  const double sigma = std::sqrt(std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvalues()[2]));
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> ec;
+  ec.computeDirect(C, Eigen::EigenvaluesOnly);
+  const double sigma = std::sqrt(std::max(0.0, ec.eigenvalues()[2]));
   return SunDirection{s, sigma, lit};
 }
 

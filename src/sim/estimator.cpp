@@ -151,11 +151,8 @@ control::Measurement FlightEstimator::cycle(const EstimatorInputs& in) {
   }
 
   // gyro-less: the model's rate takes the filter's correction of it
-  Eigen::Vector3d w_est;
-  if (gyro_) {
-    w_est = w_now - filter_->bias_radps();
-  } else {
-    w_est = w_now - filter_->bias_radps();
+  const Eigen::Vector3d w_est = w_now - filter_->bias_radps();
+  if (!gyro_) {
     w_now = w_est;
     filter_->set_bias(Eigen::Vector3d::Zero());
   }
@@ -163,20 +160,14 @@ control::Measurement FlightEstimator::cycle(const EstimatorInputs& in) {
   w_last_ = w_now;
   B_last_ = in.B_body_read_T;
 
-  // the record against the truth
+  // the truth, for the record
+  q_true_ = in.q_bi;
+  w_true_ = in.w_bi_radps;
+  w_est_ = w_est;
+  b_true_ = gyro_ ? gyro_->bias_radps() : Eigen::Vector3d(w_now - in.w_bi_radps);
+  vectors_ = vectors;
+  rec_valid_ = false;
   const Quaternion q_est = filter_->q_br().canonical();
-  rec_.q_bi_est = q_est;
-  rec_.vectors = vectors;
-  const Eigen::Vector3d b_true = gyro_ ? gyro_->bias_radps() : Eigen::Vector3d(w_now - in.w_bi_radps);
-  const Eigen::Matrix<double, 6, 1> x = determination::Mekf::error(in.q_bi, b_true, q_est, filter_->bias_radps());
-  const determination::Matrix6d& P = filter_->P();
-  rec_.attitude_error_rad = x.head<3>();
-  rec_.attitude_3sigma_rad = 3.0 * P.diagonal().head<3>().cwiseSqrt();
-  rec_.bias_3sigma_radps = 3.0 * P.diagonal().tail<3>().cwiseSqrt();
-  rec_.bias_est_radps = gyro_ ? filter_->bias_radps() : Eigen::Vector3d::Zero();
-  rec_.bias_error_radps = gyro_ ? Eigen::Vector3d(x.tail<3>()) : Eigen::Vector3d::Zero();
-  rec_.rate_error_radps = in.w_bi_radps - w_est;
-  rec_.nees = x.dot(P.ldlt().solve(x));
 
   // 4. the law's measurement from the estimate
   control::Measurement m;
@@ -191,6 +182,24 @@ control::Measurement FlightEstimator::cycle(const EstimatorInputs& in) {
   m.B_body_T = in.B_body_read_T;
   if (in.B_model_eci_T) m.B_model_body_T = q_est.matrix() * *in.B_model_eci_T;
   return m;
+}
+
+const EstimateRecord& FlightEstimator::record() const {
+  if (rec_valid_ || !filter_) return rec_;
+  const Quaternion q_est = filter_->q_br().canonical();
+  rec_.q_bi_est = q_est;
+  rec_.vectors = vectors_;
+  const Eigen::Matrix<double, 6, 1> x = determination::Mekf::error(q_true_, b_true_, q_est, filter_->bias_radps());
+  const determination::Matrix6d& P = filter_->P();
+  rec_.attitude_error_rad = x.head<3>();
+  rec_.attitude_3sigma_rad = 3.0 * P.diagonal().head<3>().cwiseSqrt();
+  rec_.bias_3sigma_radps = 3.0 * P.diagonal().tail<3>().cwiseSqrt();
+  rec_.bias_est_radps = gyro_ ? filter_->bias_radps() : Eigen::Vector3d::Zero();
+  rec_.bias_error_radps = gyro_ ? Eigen::Vector3d(x.tail<3>()) : Eigen::Vector3d::Zero();
+  rec_.rate_error_radps = w_true_ - w_est_;
+  rec_.nees = x.dot(P.ldlt().solve(x));
+  rec_valid_ = true;
+  return rec_;
 }
 
 }  // namespace magadcs::sim

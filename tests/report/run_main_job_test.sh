@@ -4,7 +4,7 @@
 # (tools/report/check_report.py). Then the bad-input cases of `run` and `reproduce`: a missing
 # scenario, a malformed one, an output path under a file or in a folder that is not writable: each
 # exits non-zero with a message naming it, and leaves no report and no temporary folder behind.
-#   run_main_job_test.sh MAGADCS SOURCE_DIR [ok|bad|hardware]
+#   run_main_job_test.sh MAGADCS SOURCE_DIR [ok|bad|hardware|determination]
 set -u
 magadcs=$1
 src=$2
@@ -35,6 +35,22 @@ if [ "$what" = hardware ]; then
     grep -q "alt=\"$alt cubesat-3u-detumble\"" "$page" || fail "the report lacks the plot '$alt'"
   done
   grep -q '"detumble_time_s": [0-9]' "$tmp/hw/cases.json" || fail "cases.json has no detumble time"
+  if ! command -v chromium >/dev/null 2>&1; then echo "SKIP: chromium absent (Debian package chromium)"; exit 77; fi
+  "$py" "$src/tools/report/check_report.py" "$page" || fail "report check failed"
+  exit 0
+fi
+
+# attitude determination in the loop: HokieSat's LQR on its filter's estimate
+# (examples/hokiesat_determination.yaml); the report carries the estimate's plot
+if [ "$what" = determination ]; then
+  "$magadcs" run "$src/examples/hokiesat_determination.yaml" -o "$tmp/det" >"$tmp/out.txt" 2>"$tmp/err.txt" ||
+    { cat "$tmp/err.txt"; fail "magadcs run exited $?"; }
+  page="$tmp/det/report.html"
+  for alt in "pointing error" "measured and true field" "attitude estimate"; do
+    grep -q "alt=\"$alt hokiesat-determination\"" "$page" || fail "the report lacks the plot '$alt'"
+  done
+  head -1 "$tmp/det/cases/hokiesat-determination/nonlinear.csv" | grep -q "att_3sig1_deg" ||
+    fail "the nonlinear run's history has no estimate columns"
   if ! command -v chromium >/dev/null 2>&1; then echo "SKIP: chromium absent (Debian package chromium)"; exit 77; fi
   "$py" "$src/tools/report/check_report.py" "$page" || fail "report check failed"
   exit 0

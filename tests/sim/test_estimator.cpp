@@ -90,6 +90,32 @@ TEST(EstimatorLoop, IdealSensorsMatchTheTrueStateRun) {
   EXPECT_GT(diff, 1e-4);
 }
 
+// examples/hokiesat_determination.yaml: the thesis's LQR on its estimate from the thesis's
+// initial condition (eq. 6.1) converges; against the same law on the true state (the example's
+// hardware removed), its pointing error is reported.
+TEST(EstimatorLoop, HokieSatExampleConvergesOnItsEstimate) {
+  io::LoadedScenario ls = io::load_scenario(test::source_path("examples/hokiesat_determination.yaml"));
+  const sim::Result est = sim::simulate(ls.scenario, *ls.controller);
+  sim::Scenario truth_sc = ls.scenario;
+  truth_sc.hardware = sim::Hardware{};
+  const sim::Result truth = sim::simulate(truth_sc, *ls.controller);
+  double worst_late = 0.0, worst_truth_late = 0.0;
+  for (std::size_t i = 0; i < est.history.size(); ++i) {
+    if (est.history[i].t_s < 8.0 * 5560.0) continue;  // the last 7 of 15 orbits
+    worst_late = std::max(worst_late, est.history[i].pointing_error_rad);
+    worst_truth_late = std::max(worst_truth_late, truth.history[i].pointing_error_rad);
+  }
+  std::cout << "[ measured ] on the estimate: settled (1 deg) at " << est.summary.settling_time_s.value_or(-1.0)
+            << " s, final " << est.summary.final_error_rad / kDeg << " deg, worst over the last 7 orbits "
+            << worst_late / kDeg << " deg; on the truth: settled at " << truth.summary.settling_time_s.value_or(-1.0)
+            << " s, final " << truth.summary.final_error_rad / kDeg << " deg, worst " << worst_truth_late / kDeg
+            << " deg\n";
+  ASSERT_TRUE(est.summary.settling_time_s.has_value());
+  EXPECT_LT(est.summary.final_error_rad, 1.0 * kDeg);
+  EXPECT_LT(worst_late, 1.5 * kDeg);
+  EXPECT_LT(est.history.front().estimate->attitude_error_rad.norm(), 6.0 * kDeg);  // it starts off the truth
+}
+
 // HokieSat's suite with noise (examples/hokiesat_determination.yaml's): 50 runs, each with its
 // own seed, its initial attitude error drawn from the filter's first covariance and its gyro's
 // true bias from the bias's. At each output time the mean NEES over the runs is chi-square with

@@ -114,7 +114,12 @@ OPS_GROUPS = (("err", ("pointing_error_deg",)),
               ("Bm", ("Bm1_body_nT", "Bm2_body_nT", "Bm3_body_nT")),
               ("dBm", ("dBm1_nT", "dBm2_nT", "dBm3_nT")),
               ("duty", ("duty1", "duty2", "duty3")),
-              ("power", ("coil_power_W",)))
+              ("power", ("coil_power_W",)),
+              ("sun", ("sun_fraction",)),
+              ("att_err", ("att_err1_deg", "att_err2_deg", "att_err3_deg")),
+              ("att_3sig", ("att_3sig1_deg", "att_3sig2_deg", "att_3sig3_deg")),
+              ("bias_err", ("bias_err1_degph", "bias_err2_degph", "bias_err3_degph")),
+              ("bias_3sig", ("bias_3sig1_degph", "bias_3sig2_degph", "bias_3sig3_degph")))
 MODE_COL = "mode"
 
 
@@ -588,6 +593,45 @@ class Plotter:
         ax_e.legend(handles=ax_e.lines[:3], fontsize=6.5, loc="upper left", bbox_to_anchor=(1.01, 1.0), framealpha=0.8)
         return self._png(fig, ax_b, title)
 
+    def estimate(self, name, h, title, orbit_period_s):
+        """The attitude filter's error per axis (solid) inside its ±3 sigma (dashed), umbra shaded;
+        below, the gyro bias's error and its ±3 sigma (the rate's where the filter is gyro-less)."""
+        fig, (ax_a, ax_b) = self._ops("estimate", OPS_FIG_SIZE_IN, self.OPS_MARGINS, panels=2)
+        for artist in list(ax_a.lines) + list(ax_a.collections) + list(ax_b.lines) + list(ax_b.collections):
+            artist.remove()
+        div, label = time_axis(h["t"][-1] - h["t"][0], orbit_period_s)
+        ops = h["ops"]
+        sun = ops.get("sun")
+        for ax, err, sig, unit in ((ax_a, ops["att_err"], ops["att_3sig"], "deg"),
+                                   (ax_b, ops.get("bias_err"), ops.get("bias_3sig"), "deg/h")):
+            if err is None or sig is None:
+                continue
+            for k in range(3):
+                tt, yy = downsample(h["t"], err[:, k])
+                ax.plot(tt / div, yy, linewidth=0.7, color=M_COLORS[k], label=f"axis {k + 1}")
+                ts, ss = downsample(h["t"], sig[:, k])
+                ax.plot(ts / div, ss, linewidth=0.6, linestyle=(0, (3, 2)), color=M_COLORS[k])
+                ax.plot(ts / div, -ss, linewidth=0.6, linestyle=(0, (3, 2)), color=M_COLORS[k])
+            if sun is not None and np.any(sun[:, 0] == 0.0):
+                ax.fill_between(h["t"] / div, 0, 1, where=sun[:, 0] == 0.0, transform=ax.get_xaxis_transform(),
+                                color="0.85", linewidth=0, zorder=0, label="umbra")
+            self._rescale(ax)
+            # the bounds set the scale, not the first moments' large errors
+            late = sig[sig.shape[0] // 10:] if sig.shape[0] > 10 else sig
+            top = float(np.nanmax(late)) if late.size and np.isfinite(np.nanmax(late)) else 0.0
+            if top > 0:
+                ax.set_ylim(-2.0 * top, 2.0 * top)
+            ax.set_ylabel(f"estimate error [{unit}]", fontsize=8)
+        self._span(ax_a, h, div)
+        ax_b.set_ylabel("bias error [deg/h]" if ops.get("bias_err") is not None and has_nonzero(ops.get("bias_err"))
+                        else "rate 3σ [deg/h]", fontsize=8)
+        ax_b.set_xlabel(label, fontsize=8)
+        handles = [line for line in ax_a.lines if line.get_label().startswith("axis")][:3]
+        ax_a.legend(handles=handles + [matplotlib.lines.Line2D([], [], color="0.3", linestyle=(0, (3, 2)),
+                                                               linewidth=0.6, label="±3σ")],
+                    fontsize=6.5, loc="upper left", bbox_to_anchor=(1.01, 1.0), framealpha=0.8)
+        return self._png(fig, ax_a, title)
+
     def close(self):
         for fig in (self.q_fig, self.m_fig, self.g_fig, self.f_fig):
             plt.close(fig)
@@ -930,6 +974,12 @@ def ops_plots_html(cid, name, h, modes, plotter, period):
                               "The magnetometer reading the flight software used (dots) against the true field "
                               "(solid), body axes, one colour per axis; below, measured minus true.",
                               OPS_FIG_SIZE_IN))
+    if "att_err" in ops and "att_3sig" in ops:
+        uri = plotter.estimate(name, h, f"{cid}: attitude estimate, {name}", period)
+        plots.append(fig_html(uri, f"attitude estimate {cid}",
+                              "The attitude filter's error (estimate against the truth, body axes, one colour "
+                              "per axis) inside its ±3σ bounds (dashed), umbra shaded; below, the gyro "
+                              "bias's error and its bounds.", OPS_FIG_SIZE_IN))
     return plots
 
 

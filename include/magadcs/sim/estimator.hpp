@@ -123,8 +123,9 @@ class FlightEstimator {
   // The moment the torquers apply from this cycle on (the law's command after the limits): the
   // gyro-less model's torque over the next period.
   void applied(const Eigen::Vector3d& m_Am2) { m_last_ = m_Am2; }
-  // The estimate against the truth at the last cycle.
-  [[nodiscard]] const EstimateRecord& record() const { return rec_; }
+  // The estimate against the truth at the last cycle (formed when asked: the history's samples
+  // are fewer than the cycles).
+  [[nodiscard]] const EstimateRecord& record() const;
   [[nodiscard]] bool gyro_less() const { return !gyro_; }
 
  private:
@@ -141,7 +142,12 @@ class FlightEstimator {
   Eigen::Vector3d w_last_ = Eigen::Vector3d::Zero();  // the gyro's or the model's rate at t_(k-1)
   Eigen::Vector3d m_last_ = Eigen::Vector3d::Zero();  // the moment applied from t_(k-1)
   Eigen::Vector3d B_last_ = Eigen::Vector3d::Zero();  // the field read at t_(k-1)
-  EstimateRecord rec_;
+  // the last cycle's truth, for record()
+  Quaternion q_true_;
+  Eigen::Vector3d w_true_ = Eigen::Vector3d::Zero(), w_est_ = Eigen::Vector3d::Zero(), b_true_ = Eigen::Vector3d::Zero();
+  int vectors_ = 0;
+  mutable bool rec_valid_ = false;
+  mutable EstimateRecord rec_;
 };
 
 }  // namespace magadcs::sim
