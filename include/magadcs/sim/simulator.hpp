@@ -197,7 +197,7 @@ struct Sample {
   Eigen::Vector3d B_measurement_error_T = Eigen::Vector3d::Zero();
   Eigen::Vector3d duty = Eigen::Vector3d::Zero();
   double coil_power_W = 0.0;
-  // the estimator's at its last cycle (Hardware::estimator), else empty
+  // the estimator's at its last cycle (Hardware::estimator; zeros before its first), else empty
   std::optional<EstimateRecord> estimate;
 };
 
