@@ -70,6 +70,9 @@ add_library(magadcs
   reproduce/thesis.cpp
   io/results.cpp
   io/design_json.cpp
+  io/dispersions.cpp
+  campaign/campaign.cpp
+  campaign/database.cpp
   ${builtin_cpp}
   ${report_cpp})
 target_include_directories(magadcs
@@ -83,12 +86,14 @@ find_library(MAGADCS_GFORTRAN_LIB NAMES gfortran libgfortran.so.5 REQUIRED
              HINTS /usr/lib/gcc/x86_64-linux-gnu/12 /usr/lib/x86_64-linux-gnu)
 # NLopt's C++ API (Debian libnlopt-cxx-dev); its CMake package name clashes with the C library's.
 pkg_check_modules(NLOPT_CXX REQUIRED IMPORTED_TARGET nlopt_cxx)
+# SQLite 3 for the campaigns' results database (Debian libsqlite3-dev; FindSQLite3, CMake >= 3.14).
+find_package(SQLite3 REQUIRED)
 # The build's warnings, -march and sanitizers reach what links magadcs in this tree only; an
 # installed magadcs carries what its users' code must share (cmake/install.cmake). The
 # header-only dependencies are not needed by users of the static library.
 target_link_libraries(magadcs PUBLIC Eigen3::Eigen $<BUILD_INTERFACE:magadcs_options>
   PRIVATE PkgConfig::ERFA yaml-cpp $<BUILD_INTERFACE:Boost::headers> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
-          PkgConfig::NLOPT_CXX ${MAGADCS_SLICOT_LIB} ${LAPACK_LIBRARIES} ${MAGADCS_GFORTRAN_LIB})
+          PkgConfig::NLOPT_CXX SQLite::SQLite3 ${MAGADCS_SLICOT_LIB} ${LAPACK_LIBRARIES} ${MAGADCS_GFORTRAN_LIB})
 # -fno-math-errno: the library never reads errno, and with it set every std::sqrt carries a
 # compare and a branch to the libm call that would set it (the simulator's hot path has eight).
 target_compile_options(magadcs PRIVATE -fopenmp-simd -fno-math-errno)

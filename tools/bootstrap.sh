@@ -15,7 +15,7 @@ debs=(
   build-essential cmake pkg-config ninja-build clang-14 libfuzzer-14-dev
   libeigen3-dev liberfa-dev libboost-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libslicot-dev liblapack-dev libnlopt-cxx-dev
+  libslicot-dev liblapack-dev libnlopt-cxx-dev libsqlite3-dev sqlite3
   libgeographiclib-dev gmt
   nodejs npm python3 python3-numpy python3-scipy python3-matplotlib python3-sgp4
   help2man man-db

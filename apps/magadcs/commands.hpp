@@ -26,5 +26,7 @@ std::function<int()> add_reproduce_command(CLI::App& app);
 std::function<int()> add_coil_command(CLI::App& app);
 // Registers `analyze` (gg-stability, slew, pitch-field).
 std::function<int()> add_analyze_command(CLI::App& app);
+// Registers `campaign` (Monte Carlo campaigns: run, resume, rerun, export).
+std::function<int()> add_campaign_command(CLI::App& app);
 
 }  // namespace magadcs::cli

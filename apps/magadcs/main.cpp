@@ -25,6 +25,7 @@ int main(int argc, char** argv) try {
   auto run_reproduce = magadcs::cli::add_reproduce_command(app);
   auto run_coil = magadcs::cli::add_coil_command(app);
   auto run_analyze = magadcs::cli::add_analyze_command(app);
+  auto run_campaign = magadcs::cli::add_campaign_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -50,6 +51,7 @@ int main(int argc, char** argv) try {
     if (app.got_subcommand("reproduce")) return run_reproduce();
     if (app.got_subcommand("coil")) return run_coil();
     if (app.got_subcommand("analyze")) return run_analyze();
+    if (app.got_subcommand("campaign")) return run_campaign();
   } catch (const magadcs::Error& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;

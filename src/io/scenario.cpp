@@ -24,111 +24,14 @@
 #include "magadcs/orbit/elements.hpp"
 #include "magadcs/orbit/tle.hpp"
 #include "magadcs/sim/simulator.hpp"
+#include "magadcs/io/dispersions.hpp"
+#include "yaml_reader.hpp"
 
 namespace magadcs::io {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
-
-class Reader {
- public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
-
-  [[noreturn]] void fail(const YAML::Node& n, const std::string& path, const std::string& what) const {
-    const int line = n.IsDefined() ? n.Mark().line + 1 : 0;
-    throw Error(source_ + (line > 0 ? ":" + std::to_string(line) : "") + ": " + path + ": " + what);
-  }
-
-  // Checks that `n` is a map whose keys are all in `allowed`.
-  void keys(const YAML::Node& n, const std::string& path, const std::set<std::string>& allowed) const {
-    if (!n.IsMap()) fail(n, path.empty() ? "(top level)" : path, "expected a mapping of keys");
-    for (const auto& kv : n) {
-      if (!kv.first.IsScalar())
-        fail(kv.first, path.empty() ? "(top level)" : path, "a key must be a plain name");
-      const std::string k = kv.first.Scalar();
-      if (!allowed.count(k)) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(kv.first, join(path, k), "unknown key (allowed here: " + list + ")");
-      }
-    }
-  }
-
-  YAML::Node required(const YAML::Node& map, const std::string& path, const std::string& key) const {
-    const YAML::Node n = map[key];
-    if (!n.IsDefined() || n.IsNull()) fail(map, join(path, key), "required key is missing");
-    return n;
-  }
-
-  double number(const YAML::Node& n, const std::string& path) const {
-    if (!n.IsScalar()) fail(n, path, "expected a number");
-    double v = 0.0;
-    try {
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(n, path, "'" + n.Scalar() + "' is not a number");
-    }
-    if (!std::isfinite(v)) fail(n, path, "must be finite");
-    return v;
-  }
-  double positive(const YAML::Node& n, const std::string& path) const {
-    const double v = number(n, path);
-    if (!(v > 0.0)) fail(n, path, "must be positive");
-    return v;
-  }
-  double number_or(const YAML::Node& map, const std::string& path, const std::string& key,
-                   double dflt) const {
-    const YAML::Node n = map[key];
-    return n.IsDefined() ? number(n, join(path, key)) : dflt;
-  }
-  bool boolean(const YAML::Node& n, const std::string& path) const {
-    if (!n.IsScalar()) fail(n, path, "expected true or false");
-    try {
-      return n.as<bool>();
-    } catch (const YAML::Exception&) {
-      fail(n, path, "'" + n.Scalar() + "' is not true or false");
-    }
-  }
-  std::string text(const YAML::Node& n, const std::string& path) const {
-    if (!n.IsScalar()) fail(n, path, "expected a string");
-    return n.Scalar();
-  }
-  std::string choice(const YAML::Node& n, const std::string& path,
-                     const std::set<std::string>& options) const {
-    std::string s = text(n, path);
-    if (!options.count(s)) {
-      std::string list;
-      for (const auto& o : options) list += (list.empty() ? "" : ", ") + o;
-      fail(n, path, "'" + s + "' is not one of " + list);
-    }
-    return s;
-  }
-  Eigen::VectorXd vector(const YAML::Node& n, const std::string& path, int size) const {
-    if (!n.IsSequence() || static_cast<int>(n.size()) != size) {
-      fail(n, path, "expected a list of " + std::to_string(size) + " numbers");
-    }
-    Eigen::VectorXd v(size);
-    for (int i = 0; i < size; ++i)
-      v[i] = number(n[static_cast<std::size_t>(i)], path + "[" + std::to_string(i) + "]");
-    return v;
-  }
-  Eigen::Vector3d vec3(const YAML::Node& n, const std::string& path) const { return vector(n, path, 3); }
-  // A 3x3 matrix as [[..],[..],[..]], or its diagonal as [a, b, c].
-  Eigen::Matrix3d mat3(const YAML::Node& n, const std::string& path) const {
-    if (n.IsSequence() && n.size() == 3 && n[0].IsScalar()) return vec3(n, path).asDiagonal();
-    if (!n.IsSequence() || n.size() != 3)
-      fail(n, path, "expected a 3x3 matrix [[..],[..],[..]] or its diagonal [a, b, c]");
-    Eigen::Matrix3d m;
-    for (int i = 0; i < 3; ++i)
-      m.row(i) = vec3(n[static_cast<std::size_t>(i)], path + "[" + std::to_string(i) + "]");
-    return m;
-  }
-  static std::string join(const std::string& a, const std::string& b) { return a.empty() ? b : a + "." + b; }
-  const std::string& source() const { return source_; }
-
- private:
-  std::string source_;
-};
+using detail::kDeg;
+using detail::Reader;
 
 // A 6x6 matrix as rows, or its diagonal as six numbers.
 Eigen::Matrix<double, 6, 6> mat6(const Reader& rd, const YAML::Node& n, const std::string& path) {
@@ -185,8 +88,9 @@ void check_keys(const YAML::Node& n, const std::string& source, const std::strin
   }
 }
 
-// The document of a YAML file (what names the kind of file in the message for an empty one).
-YAML::Node parse_yaml(const std::string& text, const std::string& source, const std::string& what) {
+}  // namespace
+
+YAML::Node detail::parse_yaml(const std::string& text, const std::string& source, const std::string& what) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -198,6 +102,9 @@ YAML::Node parse_yaml(const std::string& text, const std::string& source, const 
   check_keys(root, source, "", seen);
   return root;
 }
+
+namespace {
+using detail::parse_yaml;
 
 // spacecraft.surface: a list of plates, or a box {size_m, com_offset_m, cd, specular, diffuse}.
 std::vector<env::Plate> read_surface(const Reader& rd, const YAML::Node& n) {
@@ -804,12 +711,25 @@ void check_scenario_name(const std::string& name) {
 
 LoadedScenario parse_scenario(const std::string& text, const std::string& source,
                               const std::string& base_dir) {
+  return parse_scenario(text, source, base_dir, ParseOptions{});
+}
+
+LoadedScenario parse_scenario(const std::string& text, const std::string& source,
+                              const std::string& base_dir, const ParseOptions& options) {
   const YAML::Node root = parse_yaml(text, source, "scenario");
+  // the campaign's section: checked here so that a scenario file with a bad one fails in every
+  // command, not only in magadcs campaign (the nominal run ignores it)
+  if (root.IsMap() && root["dispersions"].IsDefined()) (void)detail::parse_dispersions(root, source);
+  return detail::parse_scenario_root(root, source, base_dir, options);
+}
+
+LoadedScenario detail::parse_scenario_root(const YAML::Node& root, const std::string& source,
+                                           const std::string& base_dir, const ParseOptions& options) {
   const Reader rd(source);
   rd.keys(root, "",
           {"name", "epoch", "spacecraft", "orbit", "field", "attitude", "controller", "integrator",
            "duration_s", "duration_orbits", "output_step_s", "settling", "gravity_gradient", "conventions",
-           "environment", "hardware", "modes", "seed"});
+           "environment", "hardware", "modes", "seed", "dispersions"});
   LoadedScenario out;
   out.source = source;
   sim::Scenario& sc = out.scenario;
@@ -822,6 +742,7 @@ LoadedScenario parse_scenario(const std::string& text, const std::string& source
     const YAML::Node e = rd.required(root, "", "epoch");
     try {
       sc.epoch = Epoch::parse(rd.text(e, "epoch"));
+      if (options.epoch_offset_s != 0.0) sc.epoch = sc.epoch.plus_seconds(options.epoch_offset_s);
     } catch (const Error& err) {
       rd.fail(e, "epoch", err.what());
     }
@@ -988,7 +909,8 @@ LoadedScenario parse_scenario(const std::string& text, const std::string& source
       if (p.is_relative()) path = (std::filesystem::path(base_dir) / p).string();
     }
     try {
-      auto m = std::make_shared<field::FieldModel>(field::load_model(path));
+      std::shared_ptr<const field::FieldModel> m =
+          options.field_model ? options.field_model : std::make_shared<const field::FieldModel>(field::load_model(path));
       if (sc.field.options.degree > m->degree()) {
         rd.fail(f["degree"], "field.degree",
                 "exceeds the degree " + std::to_string(m->degree()) + " of " + m->name());
@@ -1158,17 +1080,18 @@ LoadedScenario parse_scenario(const std::string& text, const std::string& source
     b.sample_period_s = sw.sample_period_s;
     const bool start_pointing =
         modes["start"].IsDefined() && rd.choice(modes["start"], "modes.start", {"detumble", "pointing"}) == "pointing";
-    out.controller = std::make_unique<control::ModeManager>(
-        std::make_unique<control::BdotController>(b), pointing_law(), sw,
-        start_pointing ? control::ModeManager::pointing : control::ModeManager::detumble);
+    if (options.design_controller)
+      out.controller = std::make_unique<control::ModeManager>(
+          std::make_unique<control::BdotController>(b), pointing_law(), sw,
+          start_pointing ? control::ModeManager::pointing : control::ModeManager::detumble);
     period = sw.sample_period_s;
   } else if (has_type(ctl, {"bdot"})) {
     const control::BdotSpec b = read_bdot(rd, ctl, "controller", sc, false);
-    out.controller = std::make_unique<control::BdotController>(b);
+    if (options.design_controller) out.controller = std::make_unique<control::BdotController>(b);
     period = b.sample_period_s;
     if (period > 0.0 && sc.duration_s / period > sim::kMaxIntegratorSteps)
       rd.fail(ctl["sample_period_s"], "controller.sample_period_s", "asks for more than 1e9 controller samples: lengthen it");
-  } else {
+  } else if (options.design_controller) {
     out.controller = pointing_law();
   }
   // the flight loop against the law's period (sim::simulate's checks, with the line of the key)

@@ -35,6 +35,21 @@ LoadedScenario load_scenario(const std::string& path);
 LoadedScenario parse_scenario(const std::string& yaml_text, const std::string& source,
                               const std::string& base_dir = ".");
 
+// How much of a scenario parse_scenario builds. A campaign designs its controller once, on the
+// nominal scenario, and reads each run's dispersed truth without it (io/dispersions.hpp).
+struct ParseOptions {
+  // false: the truth only (LoadedScenario::controller stays empty and no LQR is designed; the
+  // controller section is still read and checked, and LoadedScenario::design is filled)
+  bool design_controller = true;
+  // used in place of loading field.model (the runs of a campaign share the nominal's model,
+  // which no dispersion can change); empty: loaded from the file's name
+  std::shared_ptr<const field::FieldModel> field_model;
+  // added to the file's epoch as it is read, before anything depends on it [s]
+  double epoch_offset_s = 0.0;
+};
+LoadedScenario parse_scenario(const std::string& yaml_text, const std::string& source,
+                              const std::string& base_dir, const ParseOptions& options);
+
 // A requirements file for `magadcs tune` (control/tune.hpp), every key with its unit:
 //   settle: {within_orbits: 5, to_deg: 2}
 //   peak_moment_Am2: 0.1                 # or [x, y, z], per body axis
