@@ -48,9 +48,12 @@ add_executable(magadcs_tests
   control/test_vector_camera.cpp
   determination/test_wahba.cpp
   determination/test_mekf.cpp
-  design/test_dispersion.cpp)
+  design/test_dispersion.cpp
+  campaign/test_campaign.cpp)
 target_include_directories(magadcs_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(magadcs_tests PRIVATE magadcs magadcs_options GTest::gtest_main nlohmann_json::nlohmann_json)
+find_package(SQLite3 REQUIRED)  # the campaign tests edit a database behind the library's back
+target_link_libraries(magadcs_tests PRIVATE magadcs magadcs_options GTest::gtest_main nlohmann_json::nlohmann_json
+                      SQLite::SQLite3)
 target_compile_definitions(magadcs_tests PRIVATE
   MAGADCS_SHARED_DIR="${MAGADCS_SHARED_DIR}"
   MAGADCS_GEOMAGNETISM_DIR="${MAGADCS_GEOMAGNETISM_DIR}"
