@@ -68,6 +68,15 @@ add_test(NAME field.embed_rejects_edited_table
 set_tests_properties(field.embed_rejects_edited_table PROPERTIES PASS_REGULAR_EXPRESSION
   "igrf14coeffs.txt: SHA-256[\n ]+[0-9a-f]+, but[\n ]+IAGA's igrf14coeffs.txt has[\n ]+8f8d88403028fc4ee92c4f38d97b46e0a87e2cfc496045b43c9e26c1d6b0903c")
 
+# magadcs campaign through the command line (tests/campaign/campaign_cli_test.py): a campaign with
+# its export and rerun, SIGKILL at five random moments and resume, SIGINT, bad input, threads.
+foreach(case run_export_rerun kill_resume interrupt bad_input threads)
+  add_test(NAME campaign.cli_${case}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/campaign/campaign_cli_test.py $<TARGET_FILE:magadcs_cli>
+                   ${case} ${CMAKE_CURRENT_BINARY_DIR}/campaign_cli_${case})
+  set_tests_properties(campaign.cli_${case} PROPERTIES TIMEOUT 300)
+endforeach()
+
 add_subdirectory(cli)
 add_subdirectory(man)
 add_subdirectory(report)
