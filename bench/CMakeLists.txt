@@ -44,3 +44,9 @@ target_compile_definitions(bench_sim PRIVATE MAGADCS_SHARED_DIR="${MAGADCS_SHARE
 add_executable(bench_control bench_control.cpp)
 target_link_libraries(bench_control PRIVATE magadcs magadcs_options benchmark::benchmark)
 target_compile_definitions(bench_control PRIVATE MAGADCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# A campaign's throughput: bare simulations against the same runs through the pool and the
+# database (docs/PERFORMANCE.md, "Campaigns").
+add_executable(bench_campaign bench_campaign.cpp)
+target_link_libraries(bench_campaign PRIVATE magadcs magadcs_options benchmark::benchmark)
+target_compile_definitions(bench_campaign PRIVATE MAGADCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
