@@ -5,7 +5,7 @@
 # tests/man/ checks each page against its --help.
 include(GNUInstallDirs)
 # The subcommands of apps/magadcs/main.cpp, in its order (tests/man/ makes a test per page).
-set(MAGADCS_SUBCOMMANDS field simulate design floquet optimize tune robustness run reproduce coil analyze
+set(MAGADCS_SUBCOMMANDS field simulate design floquet optimize tune robustness run reproduce coil analyze campaign
     CACHE INTERNAL "subcommands of magadcs with a man page")
 find_program(MAGADCS_HELP2MAN help2man)
 if(NOT MAGADCS_HELP2MAN)
