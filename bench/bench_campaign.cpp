@@ -59,6 +59,35 @@ void BM_bare_simulate_per_run(benchmark::State& state) {
 }
 BENCHMARK(BM_bare_simulate_per_run)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
+// The campaign's own work apart, per run: reading run i's dispersed truth from the text (the
+// YAML, the draws, the scenario reader without the design), and committing a run's record.
+void BM_truth_per_run(benchmark::State& state) {
+  const campaign::Campaign& c = hokiesat();
+  std::uint64_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(c.truth(i++ % kRuns).loaded.scenario.duration_s);
+}
+BENCHMARK(BM_truth_per_run)->Unit(benchmark::kMicrosecond);
+
+void BM_commit_per_run(benchmark::State& state) {
+  const campaign::Campaign& c = hokiesat();
+  const auto dir = std::filesystem::temp_directory_path() / ("magadcs_bench_commit_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  campaign::RunRecord r = c.run(0);
+  const std::size_t batch = static_cast<std::size_t>(state.range(0));
+  {
+    campaign::Database db = campaign::Database::create(dir.string(), c, 1u << 30);
+    std::uint64_t next = 0;
+    for (auto _ : state) {
+      std::vector<campaign::RunRecord> records(batch, r);
+      for (auto& x : records) x.index = next++;
+      db.write(records);
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(next));
+  }
+  std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_commit_per_run)->Arg(1)->Arg(16)->Unit(benchmark::kMicrosecond);
+
 void BM_campaign_per_run(benchmark::State& state) {
   const campaign::Campaign& c = hokiesat();
   const auto dir = std::filesystem::temp_directory_path() / ("magadcs_bench_campaign_" + std::to_string(::getpid()));
