@@ -180,7 +180,11 @@ Database Database::create(const std::string& dir, const Campaign& c, std::uint64
   const bool existed = fs::exists(path, ec);
   sqlite3* raw = open_file(path, true);
   Database db(raw, path, {});
-  if (existed) {
+  // a file without a single table is what a process killed while creating the campaign leaves
+  // (the creation is one transaction): it is created again
+  const bool empty =
+      existed && scalar_int(raw, path, "SELECT COUNT(*) FROM sqlite_master", "reading the schema (not a campaign database?)") == 0;
+  if (existed && !empty) {
     db.info_ = read_info(raw, path);
     if (db.info_.scenario_text != c.text() || db.info_.seed != c.seed()) {
       throw Error(dir + ": holds another campaign (scenario '" + db.info_.scenario_name + "' from " + db.info_.source +

@@ -225,6 +225,14 @@ void check_cases(const std::string& base, const std::vector<KeyCase>& cases) {
 TEST(CampaignDispersions, EveryKeyReachesTheRunsScenario) {
   check_cases(kEveryKey, key_cases());
   check_cases(kStateForm, state_cases());
+  // keys the file leaves out, with their defaults as the nominal: added to the run's document
+  std::vector<KeyCase> absent;
+  for (const KeyCase& k : key_cases())
+    if (k.key == "spacecraft.residual_dipole_Am2" || k.key == "field.earth_rotation.rate_radps") absent.push_back(k);
+  ASSERT_EQ(absent.size(), 2u);
+  ASSERT_EQ(kStateForm.find("residual_dipole"), std::string::npos);
+  ASSERT_EQ(kStateForm.find("earth_rotation"), std::string::npos);
+  check_cases(kStateForm, absent);
 }
 
 TEST(CampaignDispersions, TheTestCoversEveryDispersibleKey) {
@@ -439,6 +447,10 @@ TEST(CampaignDatabase, ANewerSchemaOrAnotherFileIsRefused) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("not a campaign database"), std::string::npos) << e.what();
   }
+  // an empty database (a process killed while creating the campaign) is created again
+  { std::ofstream(d / "campaign.sqlite", std::ios::trunc); }
+  EXPECT_EQ(campaign::Database::create(d.string(), c, 10).runs(), 10u);
+  EXPECT_EQ(campaign::Database::open(d.string()).info().seed, 42u);
   fs::remove_all(d);
 }
 
