@@ -70,7 +70,8 @@ BENCHMARK(BM_truth_per_run)->Unit(benchmark::kMicrosecond);
 
 void BM_commit_per_run(benchmark::State& state) {
   const campaign::Campaign& c = hokiesat();
-  const auto dir = std::filesystem::temp_directory_path() / ("magadcs_bench_commit_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("magadcs_bench_commit_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   campaign::RunRecord r = c.run(0);
   const std::size_t batch = static_cast<std::size_t>(state.range(0));
@@ -90,7 +91,8 @@ BENCHMARK(BM_commit_per_run)->Arg(1)->Arg(16)->Unit(benchmark::kMicrosecond);
 
 void BM_campaign_per_run(benchmark::State& state) {
   const campaign::Campaign& c = hokiesat();
-  const auto dir = std::filesystem::temp_directory_path() / ("magadcs_bench_campaign_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("magadcs_bench_campaign_" + std::to_string(::getpid()));
   campaign::RunOptions o;
   o.threads = static_cast<unsigned>(state.range(0));
   double wall = 0.0, cpu = 0.0;

@@ -33,7 +33,7 @@ extern "C" void on_sigint(int) { g_interrupted.store(true); }
 class InterruptGuard {
  public:
   InterruptGuard() {
-    struct sigaction sa{};
+    struct sigaction sa {};
     sa.sa_handler = on_sigint;
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, &old_int_);
@@ -47,7 +47,8 @@ class InterruptGuard {
   InterruptGuard& operator=(const InterruptGuard&) = delete;
 
  private:
-  struct sigaction old_int_{}, old_term_{};
+  struct sigaction old_int_ {
+  }, old_term_{};
 };
 
 std::string clock_text(double s) {
@@ -110,11 +111,11 @@ int run_missing(const campaign::Campaign& c, campaign::Database& db, unsigned th
   progress.end();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::string dir = std::filesystem::path(db.path()).parent_path().string();
-  std::cerr << "campaign: " << r.ran << " runs in " << format_number(wall, 4) << " s (" << r.failed << " failed); "
-            << db.count() << " of " << db.runs() << " in " << db.path() << "\n";
+  std::cerr << "campaign: " << r.ran << " runs in " << format_number(wall, 4) << " s (" << r.failed
+            << " failed); " << db.count() << " of " << db.runs() << " in " << db.path() << "\n";
   if (r.interrupted) {
-    std::cerr << "campaign: interrupted: " << r.missing << " runs not run; continue with magadcs campaign resume "
-              << dir << "\n";
+    std::cerr << "campaign: interrupted: " << r.missing
+              << " runs not run; continue with magadcs campaign resume " << dir << "\n";
     return 130;
   }
   return 0;
@@ -137,7 +138,8 @@ std::function<int()> add_campaign_command(CLI::App& app) {
     std::uint64_t run_index = 0;
   };
   auto a = std::make_shared<Args>();
-  CLI::App* sub = app.add_subcommand("campaign", "Monte Carlo campaign over a scenario's dispersions (docs/campaign.md)");
+  CLI::App* sub =
+      app.add_subcommand("campaign", "Monte Carlo campaign over a scenario's dispersions (docs/campaign.md)");
   sub->add_option("scenario", a->scenario, "Scenario file with a dispersions section (docs/scenario.md)");
   sub->add_option("-n,--runs", a->runs, "Number of runs");
   sub->add_option("-o,--output", a->dir, "Campaign folder: DIR/campaign.sqlite holds the results");
@@ -158,7 +160,8 @@ std::function<int()> add_campaign_command(CLI::App& app) {
   resume->add_option("-j,--threads", a->threads, "Threads (default: every core)");
   resume->add_flag("--progress", a->progress, "Progress bar on stderr even when it is not a terminal");
 
-  CLI::App* rerun = sub->add_subcommand("rerun", "Reproduce one run: its history, and its figures checked against the database");
+  CLI::App* rerun = sub->add_subcommand(
+      "rerun", "Reproduce one run: its history, and its figures checked against the database");
   rerun->add_option("dir", a->dir, "Campaign folder")->required();
   rerun->add_option("--run", a->run_index, "The run's index")->required();
   rerun->add_option("-o,--output", a->out, "Folder for history.csv and summary.json (default DIR/run-I)");
@@ -184,7 +187,9 @@ std::function<int()> add_campaign_command(CLI::App& app) {
         throw Error(a->dir + ": run " + std::to_string(a->run_index) + " is not in the database (" +
                     std::to_string(db.count()) + " of " + std::to_string(db.runs()) + " runs are)");
       const campaign::Campaign c = campaign_of(db);
-      const std::string out = a->out.empty() ? (std::filesystem::path(a->dir) / ("run-" + std::to_string(a->run_index))).string() : a->out;
+      const std::string out =
+          a->out.empty() ? (std::filesystem::path(a->dir) / ("run-" + std::to_string(a->run_index))).string()
+                         : a->out;
       const io::DispersedScenario truth = c.truth(a->run_index);
       campaign::RunRecord r;
       if (truth.failure) {
@@ -195,7 +200,8 @@ std::function<int()> add_campaign_command(CLI::App& app) {
         r = c.run(a->run_index, &writer, &result);
         if (!r.failure) {
           writer.finish(truth.loaded.scenario, result, c.nominal().controller->name());
-          std::cerr << "wrote " << out << "/history.csv (" << writer.rows() << " rows) and " << out << "/summary.json\n";
+          std::cerr << "wrote " << out << "/history.csv (" << writer.rows() << " rows) and " << out
+                    << "/summary.json\n";
         }
       }
       std::string why;
@@ -204,13 +210,15 @@ std::function<int()> add_campaign_command(CLI::App& app) {
         return 1;
       }
       std::cerr << "campaign rerun: run " << a->run_index << " reproduced: its " << r.dispersed.size()
-                << " dispersed values and " << campaign::kFigureNames.size() << " figures equal the database's bit for bit"
+                << " dispersed values and " << campaign::kFigureNames.size()
+                << " figures equal the database's bit for bit"
                 << (r.failure ? " (a failed run: " + *r.failure + ")" : std::string()) << "\n";
       return 0;
     }
     if (exp->parsed()) {
       const campaign::Database db = campaign::Database::open(a->dir);
-      const std::string out = a->out.empty() ? (std::filesystem::path(a->dir) / "campaign.json").string() : a->out;
+      const std::string out =
+          a->out.empty() ? (std::filesystem::path(a->dir) / "campaign.json").string() : a->out;
       const std::string tmp = out + ".partial";
       {
         std::ofstream f(tmp, std::ios::binary);
@@ -223,7 +231,9 @@ std::function<int()> add_campaign_command(CLI::App& app) {
       std::cerr << "wrote " << out << " (" << db.count() << " runs)\n";
       return 0;
     }
-    if (a->scenario.empty()) throw Error("campaign: give a scenario file (campaign SCENARIO -n RUNS -o DIR), or resume, rerun or export");
+    if (a->scenario.empty())
+      throw Error(
+          "campaign: give a scenario file (campaign SCENARIO -n RUNS -o DIR), or resume, rerun or export");
     if (a->runs == 0) throw Error("campaign: -n RUNS: give the number of runs (at least 1)");
     if (a->dir.empty()) throw Error("campaign: -o DIR: give the campaign folder");
     const campaign::Campaign c = campaign::Campaign::from_file(a->scenario, a->seed);

@@ -26,7 +26,9 @@
 namespace magadcs::campaign {
 namespace {
 
-bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
+bool same_bits(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
 
 std::string show(const std::optional<double>& v) { return v ? format_round_trip(*v) : "null"; }
 
@@ -53,13 +55,15 @@ bool same_result(const RunRecord& a, const RunRecord& b, std::string* why) {
   };
   if (a.index != b.index) return differ("index " + std::to_string(b.index) + " in the other");
   if (a.failure != b.failure)
-    return differ("failure '" + a.failure.value_or("none") + "' against '" + b.failure.value_or("none") + "'");
+    return differ("failure '" + a.failure.value_or("none") + "' against '" + b.failure.value_or("none") +
+                  "'");
   if (a.dispersed.size() != b.dispersed.size()) return differ("a different number of dispersed values");
   for (std::size_t k = 0; k < a.dispersed.size(); ++k) {
-    if (a.dispersed[k].name != b.dispersed[k].name) return differ("dispersed " + a.dispersed[k].name + " against " + b.dispersed[k].name);
+    if (a.dispersed[k].name != b.dispersed[k].name)
+      return differ("dispersed " + a.dispersed[k].name + " against " + b.dispersed[k].name);
     if (!same_bits(a.dispersed[k].value, b.dispersed[k].value))
-      return differ("dispersed " + a.dispersed[k].name + " = " + format_round_trip(a.dispersed[k].value) + " against " +
-                    format_round_trip(b.dispersed[k].value));
+      return differ("dispersed " + a.dispersed[k].name + " = " + format_round_trip(a.dispersed[k].value) +
+                    " against " + format_round_trip(b.dispersed[k].value));
   }
   for (std::size_t k = 0; k < kFigureNames.size(); ++k) {
     const auto& x = a.figures[k];
@@ -69,19 +73,23 @@ bool same_result(const RunRecord& a, const RunRecord& b, std::string* why) {
   }
   if (a.time_in_mode_s.size() != b.time_in_mode_s.size()) return differ("a different number of modes");
   for (std::size_t k = 0; k < a.time_in_mode_s.size(); ++k) {
-    if (a.time_in_mode_s[k].first != b.time_in_mode_s[k].first || !same_bits(a.time_in_mode_s[k].second, b.time_in_mode_s[k].second))
-      return differ("time in mode " + a.time_in_mode_s[k].first + " = " + format_round_trip(a.time_in_mode_s[k].second) +
-                    " against " + b.time_in_mode_s[k].first + " = " + format_round_trip(b.time_in_mode_s[k].second));
+    if (a.time_in_mode_s[k].first != b.time_in_mode_s[k].first ||
+        !same_bits(a.time_in_mode_s[k].second, b.time_in_mode_s[k].second))
+      return differ("time in mode " + a.time_in_mode_s[k].first + " = " +
+                    format_round_trip(a.time_in_mode_s[k].second) + " against " + b.time_in_mode_s[k].first +
+                    " = " + format_round_trip(b.time_in_mode_s[k].second));
   }
   return true;
 }
 
-Campaign::Campaign(std::string scenario_text, std::string source, std::string base_dir, std::optional<std::uint64_t> seed)
+Campaign::Campaign(std::string scenario_text, std::string source, std::string base_dir,
+                   std::optional<std::uint64_t> seed)
     : text_(std::move(scenario_text)), source_(std::move(source)), base_dir_(std::move(base_dir)) {
   nominal_ = io::parse_scenario(text_, source_, base_dir_);
   dispersions_ = io::parse_dispersions(text_, source_);
   seed_ = seed ? *seed : dispersions_.seed;
-  if (seed_ >= (std::uint64_t{1} << 53)) throw Error("campaign seed " + std::to_string(seed_) + ": must be below 2^53");
+  if (seed_ >= (std::uint64_t{1} << 53))
+    throw Error("campaign seed " + std::to_string(seed_) + ": must be below 2^53");
 }
 
 Campaign Campaign::from_file(const std::string& path, std::optional<std::uint64_t> seed) {
@@ -116,19 +124,11 @@ RunRecord Campaign::run(std::uint64_t index, sim::SampleSink* sink, sim::Result*
       PeakErrorSink peak(sink);
       sim::Result res = sim::simulate(d.loaded.scenario, *nominal_.controller, &peak);
       const sim::Summary& s = res.summary;
-      r.figures = {s.settling_time_s,
-                   s.detumble_time_s,
-                   s.final_error_rad,
-                   peak.peak_rad,
-                   s.final_body_error_rad,
-                   s.final_rate_radps,
-                   s.peak_moment_norm_Am2,
-                   s.rms_moment_norm_Am2,
-                   s.moment_squared_integral,
-                   s.coil_energy_J,
-                   s.peak_coil_power_W,
-                   s.final_time_s,
-                   static_cast<double>(s.steps)};
+      r.figures = {
+          s.settling_time_s,           s.detumble_time_s,  s.final_error_rad,      peak.peak_rad,
+          s.final_body_error_rad,      s.final_rate_radps, s.peak_moment_norm_Am2, s.rms_moment_norm_Am2,
+          s.moment_squared_integral,   s.coil_energy_J,    s.peak_coil_power_W,    s.final_time_s,
+          static_cast<double>(s.steps)};
       for (std::size_t k = 0; k < s.modes.size() && k < s.time_in_mode_s.size(); ++k)
         r.time_in_mode_s.emplace_back(s.modes[k], s.time_in_mode_s[k]);
       if (result) *result = std::move(res);
@@ -186,7 +186,8 @@ RunOutcome run_campaign(const Campaign& c, Database& db, const RunOptions& optio
       bool all_done = false;
       {
         std::unique_lock<std::mutex> lock(m);
-        cv.wait_for(lock, std::chrono::milliseconds(50), [&] { return !queue.empty() || finished == started; });
+        cv.wait_for(lock, std::chrono::milliseconds(50),
+                    [&] { return !queue.empty() || finished == started; });
         while (!queue.empty()) {
           pending.push_back(std::move(queue.front()));
           queue.pop_front();
@@ -194,10 +195,12 @@ RunOutcome run_campaign(const Campaign& c, Database& db, const RunOptions& optio
         all_done = finished == started;
       }
       const auto now = std::chrono::steady_clock::now();
-      while (!pending.empty() && (all_done || now - last_commit >= interval || pending.size() >= options.max_batch)) {
+      while (!pending.empty() &&
+             (all_done || now - last_commit >= interval || pending.size() >= options.max_batch)) {
         const std::size_t n = std::min(pending.size(), options.max_batch);
-        std::vector<RunRecord> batch(std::make_move_iterator(pending.begin()),
-                                     std::make_move_iterator(pending.begin() + static_cast<std::ptrdiff_t>(n)));
+        std::vector<RunRecord> batch(
+            std::make_move_iterator(pending.begin()),
+            std::make_move_iterator(pending.begin() + static_cast<std::ptrdiff_t>(n)));
         try {
           db.write(batch);
         } catch (...) {
@@ -239,7 +242,8 @@ std::string export_json(const Database& db) {
     o["dispersed"] = d;
     nlohmann::ordered_json f = nlohmann::ordered_json::object();
     for (std::size_t k = 0; k < kFigureNames.size(); ++k)
-      f[kFigureNames[k]] = r.figures[k] ? nlohmann::ordered_json(*r.figures[k]) : nlohmann::ordered_json(nullptr);
+      f[kFigureNames[k]] =
+          r.figures[k] ? nlohmann::ordered_json(*r.figures[k]) : nlohmann::ordered_json(nullptr);
     for (const auto& [mode, t] : r.time_in_mode_s) f["time_in_mode." + mode + "_s"] = t;
     o["figures"] = f;
     o["failure"] = r.failure ? nlohmann::ordered_json(*r.failure) : nlohmann::ordered_json(nullptr);

@@ -34,7 +34,9 @@ class Statement {
   }
   void bind(int i, std::int64_t v) { check(sqlite3_bind_int64(st_, i, v)); }
   void bind(int i, double v) { check(sqlite3_bind_double(st_, i, v)); }
-  void bind(int i, const std::string& v) { check(sqlite3_bind_text(st_, i, v.c_str(), static_cast<int>(v.size()), SQLITE_TRANSIENT)); }
+  void bind(int i, const std::string& v) {
+    check(sqlite3_bind_text(st_, i, v.c_str(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
+  }
   void bind_null(int i) { check(sqlite3_bind_null(st_, i)); }
   // true while a row is there; the statement's error code is kept for the caller's message
   bool step() {
@@ -127,7 +129,8 @@ CampaignInfo read_info(sqlite3* db, const std::string& path) {
                 std::to_string(kSchemaVersion) + " (magadcs " + kVersion + "): open it with a newer magadcs");
   if (version < 1) throw Error(path + ": not a campaign database (no schema version)");
   Statement s(db, path,
-              "SELECT schema_version, magadcs_version, scenario_name, scenario_text, source, base_dir, seed, runs, created "
+              "SELECT schema_version, magadcs_version, scenario_name, scenario_text, source, base_dir, seed, "
+              "runs, created "
               "FROM campaign WHERE id = 1");
   try {
     if (!s.step()) throw Error(path + ": not a campaign database (its campaign row is missing)");
@@ -173,7 +176,8 @@ Database::~Database() { sqlite3_close(db_); }
 
 Database Database::create(const std::string& dir, const Campaign& c, std::uint64_t runs) {
   std::error_code ec;
-  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) throw Error(dir + ": is a file, not a campaign folder");
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+    throw Error(dir + ": is a file, not a campaign folder");
   fs::create_directories(dir, ec);
   if (ec) throw Error(dir + ": cannot create the campaign folder: " + ec.message());
   const std::string path = (fs::path(dir) / "campaign.sqlite").string();
@@ -182,19 +186,21 @@ Database Database::create(const std::string& dir, const Campaign& c, std::uint64
   Database db(raw, path, {});
   // a file without a single table is what a process killed while creating the campaign leaves
   // (the creation is one transaction): it is created again
-  const bool empty =
-      existed && scalar_int(raw, path, "SELECT COUNT(*) FROM sqlite_master", "reading the schema (not a campaign database?)") == 0;
+  const bool empty = existed && scalar_int(raw, path, "SELECT COUNT(*) FROM sqlite_master",
+                                           "reading the schema (not a campaign database?)") == 0;
   if (existed && !empty) {
     db.info_ = read_info(raw, path);
     if (db.info_.scenario_text != c.text() || db.info_.seed != c.seed()) {
-      throw Error(dir + ": holds another campaign (scenario '" + db.info_.scenario_name + "' from " + db.info_.source +
-                  ", seed " + std::to_string(db.info_.seed) + ", created " + db.info_.created + ")" +
+      throw Error(dir + ": holds another campaign (scenario '" + db.info_.scenario_name + "' from " +
+                  db.info_.source + ", seed " + std::to_string(db.info_.seed) + ", created " +
+                  db.info_.created + ")" +
                   (db.info_.seed != c.seed() ? " with another seed" : " of another scenario text") +
                   ": give another folder, or continue it with magadcs campaign resume " + dir);
     }
     set_pragmas(raw, path);
     if (runs > db.info_.runs) {
-      exec(raw, path, "UPDATE campaign SET runs = " + std::to_string(runs) + " WHERE id = 1", "extending the run count");
+      exec(raw, path, "UPDATE campaign SET runs = " + std::to_string(runs) + " WHERE id = 1",
+           "extending the run count");
       db.info_.runs = runs;
     }
     return db;
@@ -212,17 +218,21 @@ Database Database::create(const std::string& dir, const Campaign& c, std::uint64
   exec(raw, path,
        "BEGIN IMMEDIATE;"
        "CREATE TABLE campaign(id INTEGER PRIMARY KEY CHECK (id = 1), schema_version INTEGER NOT NULL, "
-       "magadcs_version TEXT NOT NULL, scenario_name TEXT NOT NULL, scenario_text TEXT NOT NULL, source TEXT NOT NULL, "
+       "magadcs_version TEXT NOT NULL, scenario_name TEXT NOT NULL, scenario_text TEXT NOT NULL, source TEXT "
+       "NOT NULL, "
        "base_dir TEXT NOT NULL, seed INTEGER NOT NULL, runs INTEGER NOT NULL, created TEXT NOT NULL);"
-       "CREATE TABLE runs(idx INTEGER PRIMARY KEY, failure TEXT, wall_time_s REAL" + figure_columns() + ");"
-       "CREATE TABLE dispersed(run INTEGER NOT NULL, ord INTEGER NOT NULL, name TEXT NOT NULL, value REAL NOT NULL, "
-       "PRIMARY KEY (run, ord)) WITHOUT ROWID;"
-       "CREATE TABLE mode_times(run INTEGER NOT NULL, ord INTEGER NOT NULL, mode TEXT NOT NULL, time_s REAL NOT NULL, "
-       "PRIMARY KEY (run, ord)) WITHOUT ROWID;",
+       "CREATE TABLE runs(idx INTEGER PRIMARY KEY, failure TEXT, wall_time_s REAL" +
+           figure_columns() +
+           ");"
+           "CREATE TABLE dispersed(run INTEGER NOT NULL, ord INTEGER NOT NULL, name TEXT NOT NULL, value "
+           "REAL NOT NULL, "
+           "PRIMARY KEY (run, ord)) WITHOUT ROWID;"
+           "CREATE TABLE mode_times(run INTEGER NOT NULL, ord INTEGER NOT NULL, mode TEXT NOT NULL, time_s "
+           "REAL NOT NULL, "
+           "PRIMARY KEY (run, ord)) WITHOUT ROWID;",
        "creating the tables");
   {
-    Statement s(raw, path,
-                "INSERT INTO campaign VALUES (1, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    Statement s(raw, path, "INSERT INTO campaign VALUES (1, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
     s.bind(1, std::int64_t{kSchemaVersion});
     s.bind(2, info.magadcs_version);
     s.bind(3, info.scenario_name);
@@ -239,7 +249,8 @@ Database Database::create(const std::string& dir, const Campaign& c, std::uint64
       s.fail("writing the campaign");
     }
   }
-  exec(raw, path, "PRAGMA user_version = " + std::to_string(kSchemaVersion) + "; COMMIT;", "creating the tables");
+  exec(raw, path, "PRAGMA user_version = " + std::to_string(kSchemaVersion) + "; COMMIT;",
+       "creating the tables");
   db.info_ = info;
   return db;
 }
@@ -279,9 +290,9 @@ std::vector<std::uint64_t> Database::missing() const {
 void Database::write(const std::vector<RunRecord>& records) {
   if (records.empty()) return;
   const std::string which = records.size() == 1 ? "run " + std::to_string(records.front().index)
-                                                 : std::to_string(records.size()) + " runs (" +
-                                                       std::to_string(records.front().index) + " .. " +
-                                                       std::to_string(records.back().index) + ")";
+                                                : std::to_string(records.size()) + " runs (" +
+                                                      std::to_string(records.front().index) + " .. " +
+                                                      std::to_string(records.back().index) + ")";
   std::string q = "INSERT INTO runs(idx, failure, wall_time_s";
   for (const char* f : kFigureNames) q += std::string(", ") + f;
   q += ") VALUES (?, ?, ?";
@@ -296,12 +307,16 @@ void Database::write(const std::vector<RunRecord>& records) {
     for (const RunRecord& r : records) {
       const auto idx = static_cast<std::int64_t>(r.index);
       run.bind(1, idx);
-      if (r.failure) run.bind(2, *r.failure);
-      else run.bind_null(2);
+      if (r.failure)
+        run.bind(2, *r.failure);
+      else
+        run.bind_null(2);
       run.bind(3, r.wall_time_s);
       for (std::size_t k = 0; k < kFigureNames.size(); ++k) {
-        if (r.figures[k]) run.bind(static_cast<int>(k) + 4, *r.figures[k]);
-        else run.bind_null(static_cast<int>(k) + 4);
+        if (r.figures[k])
+          run.bind(static_cast<int>(k) + 4, *r.figures[k]);
+        else
+          run.bind_null(static_cast<int>(k) + 4);
       }
       run.step();
       run.reset();
@@ -322,7 +337,8 @@ void Database::write(const std::vector<RunRecord>& records) {
         mode.reset();
       }
     }
-    if (sqlite3_exec(db_, "COMMIT", nullptr, nullptr, nullptr) != SQLITE_OK) throw Statement::StepError{sqlite3_errcode(db_)};
+    if (sqlite3_exec(db_, "COMMIT", nullptr, nullptr, nullptr) != SQLITE_OK)
+      throw Statement::StepError{sqlite3_errcode(db_)};
     return;
   } catch (const Statement::StepError& e) {
     rc = e.rc;
@@ -336,7 +352,8 @@ void Database::write(const std::vector<RunRecord>& records) {
   std::string msg = path_ + ": cannot commit " + which + ": " + cause;
   if ((rc & 0xff) == SQLITE_FULL)
     msg += " (the disk, or the database's size limit, is full): nothing of them was committed, and the " +
-           std::to_string(count()) + " runs committed before are kept; free space, then magadcs campaign resume " + dir;
+           std::to_string(count()) +
+           " runs committed before are kept; free space, then magadcs campaign resume " + dir;
   else if ((rc & 0xff) == SQLITE_CONSTRAINT)
     msg += " (a run already in the database: each run is committed once)";
   else
@@ -413,7 +430,8 @@ std::vector<RunRecord> Database::read_all() const {
 
 void Database::limit_pages_for_test(long pages) {
   // the WAL is checkpointed into the file first, so the limit counts every committed page
-  exec(db_, path_, "PRAGMA wal_checkpoint(TRUNCATE); PRAGMA max_page_count = " + std::to_string(pages), "limiting the size");
+  exec(db_, path_, "PRAGMA wal_checkpoint(TRUNCATE); PRAGMA max_page_count = " + std::to_string(pages),
+       "limiting the size");
 }
 
 }  // namespace magadcs::campaign

@@ -78,19 +78,21 @@ bool starts_with(const std::string& s, const std::string& prefix) {
 std::string not_dispersed(const std::string& key) {
   for (const char* p : {"controller", "modes", "attitude.target_q_bo", "hardware.flight_field"}) {
     if (starts_with(key, p))
-      return "is the controller's: the controller is designed once on the nominal scenario and flown on every "
+      return "is the controller's: the controller is designed once on the nominal scenario and flown on "
+             "every "
              "dispersed truth, so its keys are not dispersed";
   }
-  for (const char* p : {"integrator", "output_step_s", "duration_s", "duration_orbits", "settling", "orbit.tle_node_step_s"}) {
+  for (const char* p : {"integrator", "output_step_s", "duration_s", "duration_orbits", "settling",
+                        "orbit.tle_node_step_s"}) {
     if (starts_with(key, p)) return "is a setting of the run, not of the truth model: it is not dispersed";
   }
   if (key == "seed")
     return "each run's sensor seed is drawn from the campaign's seed (dispersions.seed), not dispersed";
-  for (const char* p : {"name", "conventions", "gravity_gradient", "field.model", "field.kind", "field.extrapolate",
-                        "orbit.j2", "orbit.propagation", "orbit.tle", "attitude.w_frame",
-                        "spacecraft.keep_moment_direction", "environment.atmosphere.model",
-                        "environment.atmosphere.above_top", "environment.srp", "environment.eclipses",
-                        "hardware.torquers.drive"}) {
+  for (const char* p :
+       {"name", "conventions", "gravity_gradient", "field.model", "field.kind", "field.extrapolate",
+        "orbit.j2", "orbit.propagation", "orbit.tle", "attitude.w_frame", "spacecraft.keep_moment_direction",
+        "environment.atmosphere.model", "environment.atmosphere.above_top", "environment.srp",
+        "environment.eclipses", "hardware.torquers.drive"}) {
     if (starts_with(key, p)) return "is not a number: only numeric keys are dispersed";
   }
   return "";
@@ -139,14 +141,15 @@ std::uint64_t key_hash(const std::string& key) {  // FNV-1a, 64 bits: fixed on e
 }
 
 // A parameter of a distribution: one number for every component, or a list of one per component.
-std::optional<std::vector<double>> parameter(const Reader& rd, const YAML::Node& params, const std::string& path,
-                                             const char* name, std::size_t n) {
+std::optional<std::vector<double>> parameter(const Reader& rd, const YAML::Node& params,
+                                             const std::string& path, const char* name, std::size_t n) {
   const YAML::Node p = params[name];
   if (!p.IsDefined()) return std::nullopt;
   const std::string at = path + "." + name;
   if (p.IsScalar()) return std::vector<double>(n, rd.number(p, at));
   if (!p.IsSequence() || p.size() != n)
-    rd.fail(p, at, "expected a number, or a list of " + std::to_string(n) + " (one per component of the key)");
+    rd.fail(p, at,
+            "expected a number, or a list of " + std::to_string(n) + " (one per component of the key)");
   std::vector<double> v(n);
   for (std::size_t j = 0; j < n; ++j) v[j] = rd.number(p[j], at + "[" + std::to_string(j) + "]");
   return v;
@@ -154,7 +157,8 @@ std::optional<std::vector<double>> parameter(const Reader& rd, const YAML::Node&
 
 // {normal: {...}}, {uniform: {...}}, {truncated_normal: {...}} or {log_normal: {...}}, one per
 // component; a missing mean (mu) is the nominal (its logarithm).
-std::vector<control::Distribution> distributions(const Reader& rd, const YAML::Node& spec, const std::string& path,
+std::vector<control::Distribution> distributions(const Reader& rd, const YAML::Node& spec,
+                                                 const std::string& path,
                                                  const std::vector<double>& nominal) {
   rd.keys(spec, path, {"normal", "uniform", "truncated_normal", "log_normal"});
   if (spec.size() != 1)
@@ -171,8 +175,10 @@ std::vector<control::Distribution> distributions(const Reader& rd, const YAML::N
   std::vector<control::Distribution> out(n);
   using K = control::Distribution::Kind;
   if (kind == "normal" || kind == "truncated_normal") {
-    if (kind == "normal") rd.keys(params, at, {"mean", "sd"});
-    else rd.keys(params, at, {"mean", "sd", "lo", "hi"});
+    if (kind == "normal")
+      rd.keys(params, at, {"mean", "sd"});
+    else
+      rd.keys(params, at, {"mean", "sd", "lo", "hi"});
     const std::vector<double> mean = parameter(rd, params, at, "mean", n).value_or(nominal);
     const std::vector<double> sd = need("sd");
     std::vector<double> lo(n, 0.0), hi(n, 0.0);
@@ -195,8 +201,9 @@ std::vector<control::Distribution> distributions(const Reader& rd, const YAML::N
     } else {
       for (std::size_t j = 0; j < n; ++j) {
         if (!(nominal[j] > 0.0))
-          rd.fail(params, at + ".mu", "not given, and the nominal " + format_number(nominal[j]) +
-                                          " has no logarithm: give mu, the mean of the logarithm");
+          rd.fail(params, at + ".mu",
+                  "not given, and the nominal " + format_number(nominal[j]) +
+                      " has no logarithm: give mu, the mean of the logarithm");
         mu[j] = std::log(nominal[j]);
       }
     }
@@ -235,7 +242,8 @@ Dispersions detail::parse_dispersions(const YAML::Node& root, const std::string&
     if (key == "seed") {
       const double v = rd.number(spec, path);
       if (!(v >= 0.0 && v == std::floor(v) && v < 9007199254740992.0))
-        rd.fail(spec, path, "must be a whole number 0 .. 2^53 - 1 (the campaign's random numbers come from it)");
+        rd.fail(spec, path,
+                "must be a whole number 0 .. 2^53 - 1 (the campaign's random numbers come from it)");
       out.seed = static_cast<std::uint64_t>(v);
       continue;
     }
@@ -253,7 +261,8 @@ Dispersions detail::parse_dispersions(const YAML::Node& root, const std::string&
       d.form = Dispersion::Form::rotation;
       rd.keys(spec, path, {"rotation_deg"});
       d.rotation_rad = rd.number(rd.required(spec, path, "rotation_deg"), path + ".rotation_deg") * kDeg;
-      if (d.rotation_rad < 0.0) rd.fail(spec["rotation_deg"], path + ".rotation_deg", "must be >= 0 (an angle)");
+      if (d.rotation_rad < 0.0)
+        rd.fail(spec["rotation_deg"], path + ".rotation_deg", "must be >= 0 (an angle)");
       d.absent = !nominal.IsDefined();
       if (!d.absent) (void)rd.vector(nominal, "attitude.q_bo", 4);
       d.is_list = true;
@@ -263,9 +272,12 @@ Dispersions detail::parse_dispersions(const YAML::Node& root, const std::string&
       if (spec.size() == 0) rd.fail(spec, path, "give moment_sd_rel, axis_sd_deg or both");
       d.moment_sd_rel = rd.number_or(spec, path, "moment_sd_rel", 0.0);
       d.axis_sd_rad = rd.number_or(spec, path, "axis_sd_deg", 0.0) * kDeg;
-      if (d.moment_sd_rel < 0.0) rd.fail(spec["moment_sd_rel"], path + ".moment_sd_rel", "must be >= 0 (a standard deviation)");
-      if (d.axis_sd_rad < 0.0) rd.fail(spec["axis_sd_deg"], path + ".axis_sd_deg", "must be >= 0 (a standard deviation)");
-      if (!nominal.IsDefined()) rd.fail(kv.first, path, "not in the scenario file: give its nominal value there");
+      if (d.moment_sd_rel < 0.0)
+        rd.fail(spec["moment_sd_rel"], path + ".moment_sd_rel", "must be >= 0 (a standard deviation)");
+      if (d.axis_sd_rad < 0.0)
+        rd.fail(spec["axis_sd_deg"], path + ".axis_sd_deg", "must be >= 0 (a standard deviation)");
+      if (!nominal.IsDefined())
+        rd.fail(kv.first, path, "not in the scenario file: give its nominal value there");
       d.is_list = true;
     } else {
       const Dispersible* known = nullptr;
@@ -273,7 +285,8 @@ Dispersions detail::parse_dispersions(const YAML::Node& root, const std::string&
         if (key == k.key) known = &k;
       if (!known)
         rd.fail(kv.first, path,
-                "unknown key: not a numeric key of the scenario's truth model (dispersible: " + list_of_keys() + ")");
+                "unknown key: not a numeric key of the scenario's truth model (dispersible: " +
+                    list_of_keys() + ")");
       std::vector<double> value;
       if (nominal.IsDefined()) {
         if (nominal.IsScalar()) {
@@ -287,7 +300,8 @@ Dispersions detail::parse_dispersions(const YAML::Node& root, const std::string&
         }
       } else {
         if (known->default_value.empty())
-          rd.fail(kv.first, path, "not in the scenario file, and it has no default: give its nominal value there");
+          rd.fail(kv.first, path,
+                  "not in the scenario file, and it has no default: give its nominal value there");
         d.absent = true;
         value = known->default_value;
         d.is_list = value.size() > 1;
@@ -307,9 +321,9 @@ std::uint64_t run_seed(std::uint64_t campaign_seed, std::uint64_t index) {
   return stream_seed(campaign_seed, index);
 }
 
-DispersedScenario disperse(const std::string& yaml_text, const std::string& source, const std::string& base_dir,
-                           const Dispersions& dispersions, std::uint64_t campaign_seed, std::uint64_t index,
-                           ParseOptions options) {
+DispersedScenario disperse(const std::string& yaml_text, const std::string& source,
+                           const std::string& base_dir, const Dispersions& dispersions,
+                           std::uint64_t campaign_seed, std::uint64_t index, ParseOptions options) {
   YAML::Node root = detail::parse_yaml(yaml_text, source, "scenario");
   DispersedScenario out;
   out.run_seed = run_seed(campaign_seed, index);
@@ -351,7 +365,8 @@ DispersedScenario disperse(const std::string& yaml_text, const std::string& sour
         }
         for (int i = 0; i < 3; ++i)
           for (int j = i; j < 3; ++j)
-            out.applied.push_back({d.key + "[" + std::to_string(i) + "][" + std::to_string(j) + "]", M(i, j)});
+            out.applied.push_back(
+                {d.key + "[" + std::to_string(i) + "][" + std::to_string(j) + "]", M(i, j)});
         YAML::Node at = make(root, d.key);
         at = rows;
         break;
@@ -371,7 +386,8 @@ DispersedScenario disperse(const std::string& yaml_text, const std::string& sour
           for (std::size_t j = 0; j < v.size(); ++j) at[j] = format_round_trip(v[j]);
         }
         if (d.is_list)
-          for (std::size_t j = 0; j < v.size(); ++j) out.applied.push_back({d.key + "[" + std::to_string(j) + "]", v[j]});
+          for (std::size_t j = 0; j < v.size(); ++j)
+            out.applied.push_back({d.key + "[" + std::to_string(j) + "]", v[j]});
         break;
       }
     }

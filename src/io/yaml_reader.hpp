@@ -123,8 +123,8 @@ class Reader {
 YAML::Node parse_yaml(const std::string& text, const std::string& source, const std::string& what);
 
 // parse_scenario on a document parse_yaml has read (a campaign's run edits it in between).
-LoadedScenario parse_scenario_root(const YAML::Node& root, const std::string& source, const std::string& base_dir,
-                                   const ParseOptions& options);
+LoadedScenario parse_scenario_root(const YAML::Node& root, const std::string& source,
+                                   const std::string& base_dir, const ParseOptions& options);
 // The dispersions section of a scenario document (root["dispersions"]).
 Dispersions parse_dispersions(const YAML::Node& root, const std::string& source);
 

@@ -9,10 +9,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <functional>
 #include <map>
 #include <set>
+#include <sstream>
 
 #include "magadcs/campaign/campaign.hpp"
 #include "magadcs/campaign/database.hpp"
@@ -116,7 +116,7 @@ const env::Plate& face(const sim::Scenario& sc, int axis, double sign) {
 
 struct KeyCase {
   std::string key, spec;
-  int n;  // components (1: a number)
+  int n;                                                 // components (1: a number)
   std::function<double(const sim::Scenario&, int)> get;  // in the file's unit
 };
 
@@ -128,30 +128,39 @@ std::vector<KeyCase> key_cases() {
       {"spacecraft.max_moment_Am2", "{uniform: {lo: 0.1, hi: 0.3}}", 1,
        [](const sim::Scenario& sc, int) { return sc.spacecraft.limits.max_Am2[2]; }},
       {"spacecraft.surface.box.size_m", "{uniform: {lo: 0.09, hi: 0.11}}", 3,
-       [](const sim::Scenario& sc, int j) { return face(sc, j, 1).cp_body_m[j] - face(sc, j, -1).cp_body_m[j]; }},
+       [](const sim::Scenario& sc, int j) {
+         return face(sc, j, 1).cp_body_m[j] - face(sc, j, -1).cp_body_m[j];
+       }},
       {"spacecraft.surface.box.com_offset_m", "{normal: {sd: 0.001}}", 3,
-       [](const sim::Scenario& sc, int j) { return -(face(sc, j, 1).cp_body_m[j] + face(sc, j, -1).cp_body_m[j]) / 2; }},
+       [](const sim::Scenario& sc, int j) {
+         return -(face(sc, j, 1).cp_body_m[j] + face(sc, j, -1).cp_body_m[j]) / 2;
+       }},
       {"spacecraft.surface.box.cd", "{uniform: {lo: 2.0, hi: 2.4}}", 1,
        [](const sim::Scenario& sc, int) { return sc.spacecraft.plates[3].cd; }},
       {"spacecraft.surface.box.specular", "{uniform: {lo: 0.05, hi: 0.15}}", 1,
        [](const sim::Scenario& sc, int) { return sc.spacecraft.plates[3].specular; }},
       {"spacecraft.surface.box.diffuse", "{uniform: {lo: 0.25, hi: 0.35}}", 1,
        [](const sim::Scenario& sc, int) { return sc.spacecraft.plates[3].diffuse; }},
-      {"orbit.elements.a_km", "{normal: {sd: 1}}", 1, [=](const sim::Scenario& sc, int) { return el(sc).a_m / 1e3; }},
-      {"orbit.elements.e", "{uniform: {lo: 0.002, hi: 0.003}}", 1, [=](const sim::Scenario& sc, int) { return el(sc).e; }},
-      {"orbit.elements.i_deg", "{normal: {sd: 0.5}}", 1, [=](const sim::Scenario& sc, int) { return el(sc).i_rad / kDeg; }},
+      {"orbit.elements.a_km", "{normal: {sd: 1}}", 1,
+       [=](const sim::Scenario& sc, int) { return el(sc).a_m / 1e3; }},
+      {"orbit.elements.e", "{uniform: {lo: 0.002, hi: 0.003}}", 1,
+       [=](const sim::Scenario& sc, int) { return el(sc).e; }},
+      {"orbit.elements.i_deg", "{normal: {sd: 0.5}}", 1,
+       [=](const sim::Scenario& sc, int) { return el(sc).i_rad / kDeg; }},
       {"orbit.elements.raan_deg", "{normal: {sd: 1}}", 1,
        [=](const sim::Scenario& sc, int) { return el(sc).raan_rad / kDeg; }},
       {"orbit.elements.argp_deg", "{normal: {sd: 1}}", 1,
        [=](const sim::Scenario& sc, int) { return el(sc).argp_rad / kDeg; }},
-      {"orbit.elements.nu_deg", "{normal: {sd: 1}}", 1, [=](const sim::Scenario& sc, int) { return el(sc).nu_rad / kDeg; }},
+      {"orbit.elements.nu_deg", "{normal: {sd: 1}}", 1,
+       [=](const sim::Scenario& sc, int) { return el(sc).nu_rad / kDeg; }},
       {"field.degree", "{uniform: {lo: 5, hi: 5}}", 1,
        [](const sim::Scenario& sc, int) { return static_cast<double>(sc.field.options.degree); }},
       {"field.earth_rotation.angle_at_epoch_deg", "{uniform: {lo: 0, hi: 90}}", 1,
        [](const sim::Scenario& sc, int) { return *sc.field.theta_g0_rad / kDeg; }},
       {"field.earth_rotation.rate_radps", "{normal: {sd: 1.0e-7}}", 1,
        [](const sim::Scenario& sc, int) { return sc.field.earth_rate_radps; }},
-      {"attitude.w_radps", "{normal: {sd: 1.0e-4}}", 3, [](const sim::Scenario& sc, int j) { return sc.w0_radps[j]; }},
+      {"attitude.w_radps", "{normal: {sd: 1.0e-4}}", 3,
+       [](const sim::Scenario& sc, int j) { return sc.w0_radps[j]; }},
       {"environment.atmosphere.f107_sfu", "{uniform: {lo: 70, hi: 140}}", 1,
        [](const sim::Scenario& sc, int) { return *sc.environment.f107_sfu; }},
       {"environment.atmosphere.cos_exponent", "{uniform: {lo: 2, hi: 3.5}}", 1,
@@ -191,10 +200,12 @@ std::vector<KeyCase> key_cases() {
 
 std::vector<KeyCase> state_cases() {
   return {
-      {"orbit.state.r_km", "{normal: {sd: 1}}", 3, [](const sim::Scenario& sc, int j) { return sc.orbit0.r_eci_m[j] / 1e3; }},
+      {"orbit.state.r_km", "{normal: {sd: 1}}", 3,
+       [](const sim::Scenario& sc, int j) { return sc.orbit0.r_eci_m[j] / 1e3; }},
       {"orbit.state.v_kmps", "{normal: {sd: 0.001}}", 3,
        [](const sim::Scenario& sc, int j) { return sc.orbit0.v_eci_mps[j] / 1e3; }},
-      {"attitude.w_degps", "{normal: {sd: 0.01}}", 3, [](const sim::Scenario& sc, int j) { return sc.w0_radps[j] / kDeg; }},
+      {"attitude.w_degps", "{normal: {sd: 0.01}}", 3,
+       [](const sim::Scenario& sc, int j) { return sc.w0_radps[j] / kDeg; }},
   };
 }
 
@@ -216,7 +227,8 @@ void check_cases(const std::string& base, const std::vector<KeyCase>& cases) {
         const double want = applied(d, name);
         const double got = k.get(d.loaded.scenario, j);
         EXPECT_NEAR(got, want, 1e-9 * std::abs(want) + 1e-15) << name << " run " << run;
-        EXPECT_GT(std::abs(got - k.get(nominal, j)), 1e-6 * std::abs(want)) << name << ": the run's value is the nominal's";
+        EXPECT_GT(std::abs(got - k.get(nominal, j)), 1e-6 * std::abs(want))
+            << name << ": the run's value is the nominal's";
       }
     }
   }
@@ -228,7 +240,8 @@ TEST(CampaignDispersions, EveryKeyReachesTheRunsScenario) {
   // keys the file leaves out, with their defaults as the nominal: added to the run's document
   std::vector<KeyCase> absent;
   for (const KeyCase& k : key_cases())
-    if (k.key == "spacecraft.residual_dipole_Am2" || k.key == "field.earth_rotation.rate_radps") absent.push_back(k);
+    if (k.key == "spacecraft.residual_dipole_Am2" || k.key == "field.earth_rotation.rate_radps")
+      absent.push_back(k);
   ASSERT_EQ(absent.size(), 2u);
   ASSERT_EQ(kStateForm.find("residual_dipole"), std::string::npos);
   ASSERT_EQ(kStateForm.find("earth_rotation"), std::string::npos);
@@ -239,7 +252,8 @@ TEST(CampaignDispersions, TheTestCoversEveryDispersibleKey) {
   // the reader lists the dispersible keys in its unknown-key message
   std::string msg;
   try {
-    (void)io::parse_dispersions(with_dispersion(kEveryKey, "spacecraft.nonsense", "{normal: {sd: 1}}"), "f.yaml");
+    (void)io::parse_dispersions(with_dispersion(kEveryKey, "spacecraft.nonsense", "{normal: {sd: 1}}"),
+                                "f.yaml");
   } catch (const Error& e) {
     msg = e.what();
   }
@@ -282,7 +296,8 @@ TEST(CampaignDispersions, EpochAttitudeAndInertiaForms) {
     const Eigen::Matrix3d J = sc.spacecraft.inertia.matrix();
     for (int i = 0; i < 3; ++i)
       for (int j = i; j < 3; ++j) {
-        const std::string name = "spacecraft.inertia_kgm2[" + std::to_string(i) + "][" + std::to_string(j) + "]";
+        const std::string name =
+            "spacecraft.inertia_kgm2[" + std::to_string(i) + "][" + std::to_string(j) + "]";
         EXPECT_EQ(J(i, j), applied(d, name)) << name;
         EXPECT_EQ(J(j, i), J(i, j));
       }
@@ -308,10 +323,13 @@ TEST(CampaignDispersions, BadInputIsAnErrorNamingFileLineAndKey) {
   const std::string at = "bad.yaml:" + std::to_string(line) + ": dispersions.";
   expect_error(with_dispersion(kEveryKey, "spacecraft.nonsense_Am2", "{normal: {sd: 1}}"),
                at + "spacecraft.nonsense_Am2: unknown key: not a numeric key of the scenario's truth model");
-  expect_error(with_dispersion(kEveryKey, "spacecraft.residual_dipole_Am2", "{normal: {sd: -0.001}}"),
-               "bad.yaml:" + std::to_string(line) + ": dispersions.spacecraft.residual_dipole_Am2.normal[0]: standard deviation -0.001 is below zero");
-  expect_error(with_dispersion(kEveryKey, "controller.Q", "{normal: {sd: 1}}"),
-               at + "controller.Q: is the controller's: the controller is designed once on the nominal scenario");
+  expect_error(
+      with_dispersion(kEveryKey, "spacecraft.residual_dipole_Am2", "{normal: {sd: -0.001}}"),
+      "bad.yaml:" + std::to_string(line) +
+          ": dispersions.spacecraft.residual_dipole_Am2.normal[0]: standard deviation -0.001 is below zero");
+  expect_error(
+      with_dispersion(kEveryKey, "controller.Q", "{normal: {sd: 1}}"),
+      at + "controller.Q: is the controller's: the controller is designed once on the nominal scenario");
   expect_error(with_dispersion(kEveryKey, "integrator.step_s", "{normal: {sd: 1}}"),
                at + "integrator.step_s: is a setting of the run");
   expect_error(with_dispersion(kEveryKey, "hardware.torquers.drive", "{normal: {sd: 1}}"),
@@ -323,7 +341,8 @@ TEST(CampaignDispersions, BadInputIsAnErrorNamingFileLineAndKey) {
   expect_error(with_dispersion(kEveryKey, "orbit.elements.e", "{uniform: {lo: 0.1, hi: 0.01}}"),
                "dispersions.orbit.elements.e.uniform: uniform lo 0.1 is above hi 0.01");
   expect_error(with_dispersion(kEveryKey, "orbit.elements.e", "{gamma: {k: 1}}"),
-               "dispersions.orbit.elements.e.gamma: unknown key (allowed here: log_normal, normal, truncated_normal, uniform)");
+               "dispersions.orbit.elements.e.gamma: unknown key (allowed here: log_normal, normal, "
+               "truncated_normal, uniform)");
   expect_error(with_dispersion(kEveryKey, "attitude.q_bo", "{rotation_deg: -1}"),
                "dispersions.attitude.q_bo.rotation_deg: must be >= 0");
   expect_error(with_dispersion(kEveryKey, "spacecraft.inertia_kgm2", "{moment_sd_rel: -0.1}"),
@@ -331,15 +350,16 @@ TEST(CampaignDispersions, BadInputIsAnErrorNamingFileLineAndKey) {
 }
 
 TEST(CampaignRun, ADrawOutOfRangeIsAFailedRunNotACrash) {
-  const std::string text =
-      with_dispersion(kQuick.substr(0, kQuick.find("dispersions:")), "spacecraft.max_moment_Am2", "{uniform: {lo: -0.2, hi: 0.2}}");
+  const std::string text = with_dispersion(kQuick.substr(0, kQuick.find("dispersions:")),
+                                           "spacecraft.max_moment_Am2", "{uniform: {lo: -0.2, hi: 0.2}}");
   const campaign::Campaign c(text, "q.yaml", ".");
   int failed = 0;
   for (std::uint64_t i = 0; i < 20; ++i) {
     const campaign::RunRecord r = c.run(i);
     if (r.failure) {
       ++failed;
-      EXPECT_NE(r.failure->find("spacecraft.max_moment_Am2: must be positive"), std::string::npos) << *r.failure;
+      EXPECT_NE(r.failure->find("spacecraft.max_moment_Am2: must be positive"), std::string::npos)
+          << *r.failure;
       EXPECT_LE(applied(c.truth(i), "spacecraft.max_moment_Am2"), 0.0);
       EXPECT_FALSE(r.figures[2]);
     } else {
@@ -351,7 +371,8 @@ TEST(CampaignRun, ADrawOutOfRangeIsAFailedRunNotACrash) {
 }
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("magadcs_campaign_test_" + name + "_" + std::to_string(::getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / ("magadcs_campaign_test_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   return d;
 }
@@ -399,12 +420,14 @@ TEST(CampaignDatabase, AFolderHoldingAnotherCampaignIsRefused) {
     (void)campaign::Database::create(d.string(), other_seed, 10);
     ADD_FAILURE() << "another seed was accepted";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(d.string() + ": holds another campaign (scenario 'quick' from quick.yaml, seed 42"),
+    EXPECT_NE(std::string(e.what()).find(
+                  d.string() + ": holds another campaign (scenario 'quick' from quick.yaml, seed 42"),
               std::string::npos)
         << e.what();
     EXPECT_NE(std::string(e.what()).find("with another seed"), std::string::npos) << e.what();
   }
-  const campaign::Campaign other_text(test::replace_first(kQuick, "sd: 0.001", "sd: 0.002"), "quick.yaml", ".");
+  const campaign::Campaign other_text(test::replace_first(kQuick, "sd: 0.001", "sd: 0.002"), "quick.yaml",
+                                      ".");
   try {
     (void)campaign::Database::create(d.string(), other_text, 10);
     ADD_FAILURE() << "another scenario was accepted";
@@ -430,11 +453,15 @@ TEST(CampaignDatabase, ANewerSchemaOrAnotherFileIsRefused) {
   sql(d / "campaign.sqlite", "PRAGMA user_version = 2");
   for (int pass = 0; pass < 2; ++pass) {
     try {
-      if (pass == 0) (void)campaign::Database::open(d.string());
-      else (void)campaign::Database::create(d.string(), c, 10);
+      if (pass == 0)
+        (void)campaign::Database::open(d.string());
+      else
+        (void)campaign::Database::create(d.string(), c, 10);
       ADD_FAILURE() << "a newer schema was accepted";
     } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find("campaign.sqlite: schema version 2 is newer than this magadcs's 1"), std::string::npos)
+      EXPECT_NE(
+          std::string(e.what()).find("campaign.sqlite: schema version 2 is newer than this magadcs's 1"),
+          std::string::npos)
           << e.what();
     }
   }
@@ -481,7 +508,8 @@ TEST(CampaignDatabase, AFullDiskIsAClearErrorAndLosesNothing) {
     } catch (const Error& e) {
       const std::string m = e.what();
       EXPECT_NE(m.find("campaign.sqlite: cannot commit 5 runs"), std::string::npos) << m;
-      EXPECT_NE(m.find("database or disk is full (the disk, or the database's size limit, is full): nothing of them was committed"),
+      EXPECT_NE(m.find("database or disk is full (the disk, or the database's size limit, is full): nothing "
+                       "of them was committed"),
                 std::string::npos)
           << m;
       EXPECT_NE(m.find("free space, then magadcs campaign resume"), std::string::npos) << m;
@@ -524,7 +552,8 @@ TEST(CampaignRun, CancelStopsHandingOutRunsAndResumeCompletes) {
     EXPECT_EQ(db.count() + r.missing, 600u);
     EXPECT_LT(db.count(), 300u);
   }
-  campaign::Database db = campaign::Database::create(d.string(), c, 300);  // the same campaign: its 600 runs stand
+  campaign::Database db =
+      campaign::Database::create(d.string(), c, 300);  // the same campaign: its 600 runs stand
   EXPECT_EQ(db.runs(), 600u);
   const campaign::RunOutcome r = campaign::run_campaign(c, db, {});
   EXPECT_FALSE(r.interrupted);

@@ -100,10 +100,10 @@ struct RunOptions {
 };
 
 struct RunOutcome {
-  std::uint64_t ran = 0;       // runs committed by this call
-  std::uint64_t failed = 0;    // of those, failed ones
-  std::uint64_t missing = 0;   // runs still absent from the database
-  bool interrupted = false;    // stopped by RunOptions::cancel
+  std::uint64_t ran = 0;      // runs committed by this call
+  std::uint64_t failed = 0;   // of those, failed ones
+  std::uint64_t missing = 0;  // runs still absent from the database
+  bool interrupted = false;   // stopped by RunOptions::cancel
 };
 
 // Runs the database's missing runs (0 .. db.runs() - 1 not yet in it) on a pool of threads,

@@ -84,8 +84,8 @@ std::uint64_t run_seed(std::uint64_t campaign_seed, std::uint64_t index);
 // with `options` (a campaign reads the truth only, with the nominal's field model). A draw out
 // of a key's range (a truncated normal keeps draws in range) is DispersedScenario::failure;
 // Errors of the text itself (as parse_scenario's) are thrown.
-DispersedScenario disperse(const std::string& yaml_text, const std::string& source, const std::string& base_dir,
-                           const Dispersions& dispersions, std::uint64_t campaign_seed, std::uint64_t index,
-                           ParseOptions options);
+DispersedScenario disperse(const std::string& yaml_text, const std::string& source,
+                           const std::string& base_dir, const Dispersions& dispersions,
+                           std::uint64_t campaign_seed, std::uint64_t index, ParseOptions options);
 
 }  // namespace magadcs::io
