@@ -181,7 +181,7 @@ std::function<int()> add_campaign_command(CLI::App& app) {
       return run_missing(c, db, a->threads, a->progress);
     }
     if (rerun->parsed()) {
-      campaign::Database db = campaign::Database::open(a->dir);
+      campaign::Database db = campaign::Database::open(a->dir, campaign::Database::Access::read);
       const std::optional<campaign::RunRecord> stored = db.read(a->run_index);
       if (!stored)
         throw Error(a->dir + ": run " + std::to_string(a->run_index) + " is not in the database (" +
@@ -216,7 +216,7 @@ std::function<int()> add_campaign_command(CLI::App& app) {
       return 0;
     }
     if (exp->parsed()) {
-      const campaign::Database db = campaign::Database::open(a->dir);
+      const campaign::Database db = campaign::Database::open(a->dir, campaign::Database::Access::read);
       const std::string out =
           a->out.empty() ? (std::filesystem::path(a->dir) / "campaign.json").string() : a->out;
       const std::string tmp = out + ".partial";

@@ -5,7 +5,10 @@
 // take back the last commits (not corrupt the file), which a resume runs again.
 #include "magadcs/campaign/database.hpp"
 
+#include <fcntl.h>
 #include <sqlite3.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <ctime>
@@ -150,6 +153,19 @@ CampaignInfo read_info(sqlite3* db, const std::string& path) {
   return info;
 }
 
+// DIR/campaign.lock, held (flock, exclusive) by the one process that writes the campaign.
+int lock_folder(const std::string& dir) {
+  const std::string path = (fs::path(dir) / "campaign.lock").string();
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) throw Error(path + ": cannot open the campaign's lock file");
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd);
+    throw Error(dir + ": in use by another magadcs campaign process (it holds " + path +
+                "): wait for it to end, or stop it");
+  }
+  return fd;
+}
+
 void set_pragmas(sqlite3* db, const std::string& path) {
   exec(db, path, "PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL;", "setting the journal");
 }
@@ -160,19 +176,27 @@ Database::Database(sqlite3* db, std::string path, CampaignInfo info)
     : db_(db), path_(std::move(path)), info_(std::move(info)) {}
 
 Database::Database(Database&& o) noexcept
-    : db_(std::exchange(o.db_, nullptr)), path_(std::move(o.path_)), info_(std::move(o.info_)) {}
+    : db_(std::exchange(o.db_, nullptr)),
+      lock_fd_(std::exchange(o.lock_fd_, -1)),
+      path_(std::move(o.path_)),
+      info_(std::move(o.info_)) {}
 
 Database& Database::operator=(Database&& o) noexcept {
   if (this != &o) {
     sqlite3_close(db_);
+    if (lock_fd_ >= 0) ::close(lock_fd_);
     db_ = std::exchange(o.db_, nullptr);
+    lock_fd_ = std::exchange(o.lock_fd_, -1);
     path_ = std::move(o.path_);
     info_ = std::move(o.info_);
   }
   return *this;
 }
 
-Database::~Database() { sqlite3_close(db_); }
+Database::~Database() {
+  sqlite3_close(db_);
+  if (lock_fd_ >= 0) ::close(lock_fd_);
+}
 
 Database Database::create(const std::string& dir, const Campaign& c, std::uint64_t runs) {
   std::error_code ec;
@@ -182,8 +206,16 @@ Database Database::create(const std::string& dir, const Campaign& c, std::uint64
   if (ec) throw Error(dir + ": cannot create the campaign folder: " + ec.message());
   const std::string path = (fs::path(dir) / "campaign.sqlite").string();
   const bool existed = fs::exists(path, ec);
-  sqlite3* raw = open_file(path, true);
+  const int lock = lock_folder(dir);
+  sqlite3* raw = nullptr;
+  try {
+    raw = open_file(path, true);
+  } catch (...) {
+    ::close(lock);
+    throw;
+  }
   Database db(raw, path, {});
+  db.lock_fd_ = lock;
   // a file without a single table is what a process killed while creating the campaign leaves
   // (the creation is one transaction): it is created again
   const bool empty = existed && scalar_int(raw, path, "SELECT COUNT(*) FROM sqlite_master",
@@ -255,12 +287,20 @@ Database Database::create(const std::string& dir, const Campaign& c, std::uint64
   return db;
 }
 
-Database Database::open(const std::string& dir) {
+Database Database::open(const std::string& dir, Access access) {
   const std::string path = (fs::path(dir) / "campaign.sqlite").string();
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw Error(dir + ": no campaign here (" + path + " does not exist)");
-  sqlite3* raw = open_file(path, false);
+  const int lock = access == Access::write ? lock_folder(dir) : -1;
+  sqlite3* raw = nullptr;
+  try {
+    raw = open_file(path, false);
+  } catch (...) {
+    if (lock >= 0) ::close(lock);
+    throw;
+  }
   Database db(raw, path, {});
+  db.lock_fd_ = lock;
   db.info_ = read_info(raw, path);
   set_pragmas(raw, path);
   return db;

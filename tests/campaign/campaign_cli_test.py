@@ -8,7 +8,8 @@ run_export_rerun  a campaign, its campaign.json (the shape the statistics read),
 kill_resume       SIGKILL at five random moments (a start and four resumes), then a resume to the
                   end: every run present exactly once, and every value equal to an uninterrupted
                   campaign's (so every statistic of them is too)
-interrupt         SIGINT: exit status 130, the database consistent, a resume completes it
+interrupt         SIGINT: exit status 130, the database consistent, a resume completes it; while
+                  it runs, a second writer of the folder is refused and an export is not
 bad_input         a dispersion on an unknown key and a negative sd (FILE:LINE: KEY), a folder
                   holding another campaign, a database of a newer schema: exit 2, nothing lost
 threads           1 and 2 threads through the command line give identical databases
@@ -184,6 +185,11 @@ def case_interrupt():
     time.sleep(0.7)
     if p.poll() is not None:
         fail("the campaign ended before the interrupt")
+    # a second writer of the same folder is refused while the first runs; a reader is not
+    q = run("campaign", "resume", d, want=2)
+    if "in use by another magadcs campaign process" not in q.stderr:
+        fail("a second writer: " + q.stderr)
+    run("campaign", "export", d)
     p.send_signal(signal.SIGINT)
     err = p.communicate()[1]
     if p.returncode != 130:

@@ -446,6 +446,31 @@ void sql(const fs::path& file, const std::string& statement) {
   sqlite3_close(db);
 }
 
+TEST(CampaignDatabase, OneWriterAFolder) {
+  const fs::path d = fresh_dir("lock");
+  const campaign::Campaign c(kQuick, "quick.yaml", ".");
+  {
+    const campaign::Database writer = campaign::Database::create(d.string(), c, 10);
+    for (int pass = 0; pass < 2; ++pass) {
+      try {
+        if (pass == 0)
+          (void)campaign::Database::create(d.string(), c, 10);
+        else
+          (void)campaign::Database::open(d.string());
+        ADD_FAILURE() << "a second writer was let in";
+      } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find(d.string() + ": in use by another magadcs campaign process"),
+                  std::string::npos)
+            << e.what();
+      }
+    }
+    // readers (export, rerun) are let in
+    EXPECT_EQ(campaign::Database::open(d.string(), campaign::Database::Access::read).runs(), 10u);
+  }
+  EXPECT_EQ(campaign::Database::open(d.string()).runs(), 10u);  // the writer has gone
+  fs::remove_all(d);
+}
+
 TEST(CampaignDatabase, ANewerSchemaOrAnotherFileIsRefused) {
   const fs::path d = fresh_dir("schema");
   const campaign::Campaign c(kQuick, "quick.yaml", ".");
@@ -499,6 +524,7 @@ TEST(CampaignDatabase, AFullDiskIsAClearErrorAndLosesNothing) {
     const long pages = sqlite3_column_int64(st, 0);
     sqlite3_finalize(st);
     sqlite3_close(raw);
+    db = campaign::Database::open(d.string(), campaign::Database::Access::read);  // lets go of the lock
     db = campaign::Database::create(d.string(), c, 5000);
     db.limit_pages_for_test(pages + 3);
     o.max_batch = 5;

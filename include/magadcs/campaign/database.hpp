@@ -38,8 +38,12 @@ class Database {
   // or a file that is not a campaign database. A same campaign with another run count takes
   // the larger one.
   static Database create(const std::string& dir, const Campaign& c, std::uint64_t runs);
-  // The campaign in dir: Error when there is none, or for a newer schema.
-  static Database open(const std::string& dir);
+  // The campaign in dir: Error when there is none, or for a newer schema. A writer (create,
+  // or open for writing) holds DIR/campaign.lock (flock) while it lives: a second process
+  // writing the same folder is an Error ("in use by another magadcs campaign"); the lock goes
+  // with the process, however it ends. Readers (export, rerun) take no lock.
+  enum class Access { write, read };
+  static Database open(const std::string& dir, Access access = Access::write);
 
   Database(Database&&) noexcept;
   Database& operator=(Database&&) noexcept;
@@ -64,6 +68,7 @@ class Database {
  private:
   Database(sqlite3* db, std::string path, CampaignInfo info);
   sqlite3* db_ = nullptr;
+  int lock_fd_ = -1;
   std::string path_;
   CampaignInfo info_;
 };
