@@ -27,8 +27,9 @@ import time
 
 BIN, CASE, WORK = sys.argv[1], sys.argv[2], sys.argv[3]
 
-# 20 min (50 min for the kills) of LQR on the tilted dipole: about 1 (2.5) ms a run here, so a
-# campaign of some thousand runs lasts a few seconds, long enough to be killed in the middle
+# 20 min (40 to 50 min for the kills and the interrupt) of LQR on the tilted dipole: about 1 (2
+# to 2.5) ms a run here, so a campaign of some thousand runs lasts a few seconds, long enough to
+# be killed in the middle
 SCENARIO = """name: cli-campaign
 epoch: 2026-03-01T00:00:00
 spacecraft:
@@ -145,8 +146,8 @@ def case_run_export_rerun():
 
 
 def case_kill_resume():
-    sc = scenario(3000)
-    n = 4000
+    sc = scenario(2400)
+    n = 3000
     ref = os.path.join(WORK, "ref")
     run("campaign", sc, "-n", str(n), "-o", ref, "-j", "2")
     d = os.path.join(WORK, "killed")
