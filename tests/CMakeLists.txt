@@ -76,6 +76,9 @@ foreach(case run_export_rerun kill_resume interrupt bad_input threads)
                    ${case} ${CMAKE_CURRENT_BINARY_DIR}/campaign_cli_${case})
   set_tests_properties(campaign.cli_${case} PROPERTIES TIMEOUT 300)
 endforeach()
+# 12 s on 2 idle cores, a minute under the sanitizers: `long`, run in the Release phase of the
+# test command (as long.hokiesat_30_days)
+set_tests_properties(campaign.cli_kill_resume PROPERTIES LABELS long)
 
 add_subdirectory(cli)
 add_subdirectory(man)

@@ -5,8 +5,8 @@
 
 run_export_rerun  a campaign, its campaign.json (the shape the statistics read), rerun of a run
                   (exit 0, its figures equal bit for bit), rerun of a run not in the database
-kill_resume       SIGKILL at five random moments (a start and four resumes), then a resume to the
-                  end: every run present exactly once, and every value equal to an uninterrupted
+kill_resume       SIGKILL at five random moments (a start and four resumes, each killed after its
+                  first commit), then a resume to the end: every run present exactly once, and every value equal to an uninterrupted
                   campaign's (so every statistic of them is too)
 interrupt         SIGINT: exit status 130, the database consistent, a resume completes it; while
                   it runs, a second writer of the folder is refused and an export is not
@@ -146,8 +146,8 @@ def case_run_export_rerun():
 
 
 def case_kill_resume():
-    sc = scenario(2400)
-    n = 3000
+    sc = scenario(1200)
+    n = 10000  # 5 s of campaign on 2 idle cores: each of the five rounds runs 0.1-0.8 s of it
     ref = os.path.join(WORK, "ref")
     run("campaign", sc, "-n", str(n), "-o", ref, "-j", "2")
     d = os.path.join(WORK, "killed")
@@ -156,21 +156,33 @@ def case_kill_resume():
     print("kill moments from seed", seed)
     hits, counts = 0, []
     for k in range(5):
-        args = [sc, "-n", str(n), "-o", d, "-j", "2"] if k == 0 else ["campaign", "resume", d, "-j", "2"]
-        p = subprocess.Popen([BIN, *(["campaign"] + args if k == 0 else args)], stdout=subprocess.DEVNULL,
-                             stderr=subprocess.PIPE)
-        delay = rng.uniform(0.15, 0.9)
+        args = ["campaign", sc, "-n", str(n), "-o", d, "-j", "2"] if k == 0 else ["campaign", "resume", d, "-j", "2"]
+        before = counts[-1] if counts else 0
+        p = subprocess.Popen([BIN, *args], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+        # wait for this process's first commit (so that every kill falls in a running campaign
+        # with runs behind it, also under a sanitizer's slowness), then kill at a random moment
+        # of the next 0.6 s: between commits, during one, or while runs are in flight
+        t0 = time.time()
+        while p.poll() is None and time.time() - t0 < 60:
+            if os.path.exists(os.path.join(d, "campaign.sqlite")):
+                try:
+                    if len(rows(d)[0]) > before:
+                        break
+                except sqlite3.Error:
+                    pass  # the database is being created
+            time.sleep(0.02)
+        delay = rng.uniform(0.0, 0.6)
         time.sleep(delay)
         running = p.poll() is None
         p.send_signal(signal.SIGKILL)
         p.wait()
         hits += running
-        c = len(rows(d)[0]) if os.path.exists(os.path.join(d, "campaign.sqlite")) else 0
+        c = len(rows(d)[0])
         counts.append(c)
-        print("kill %d after %.2f s: %s, %d runs in the database" % (k, delay, "running" if running else "had ended", c))
-    if hits < 4:
+        print("kill %d at %.2f s: %s, %d runs in the database" % (k, time.time() - t0, "running" if running else "had ended", c))
+    if hits < 5:
         fail("only %d of 5 kills hit a running campaign: make the campaign longer" % hits)
-    if counts != sorted(counts) or counts[-1] >= n:
+    if any(b <= a for a, b in zip([0] + counts, counts)) or counts[-1] >= n:
         fail("runs in the database after each kill: %s" % counts)
     p = run("campaign", "resume", d, "-j", "2")
     same_databases(ref, d, n)
