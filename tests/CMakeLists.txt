@@ -52,9 +52,12 @@ add_executable(magadcs_tests
   determination/test_wahba.cpp
   determination/test_mekf.cpp
   design/test_dispersion.cpp
-  design/test_campaign_stats.cpp)
+  design/test_campaign_stats.cpp
+  campaign/test_campaign.cpp)
 target_include_directories(magadcs_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(magadcs_tests PRIVATE magadcs magadcs_options GTest::gtest_main nlohmann_json::nlohmann_json)
+find_package(SQLite3 REQUIRED)  # the campaign tests edit a database behind the library's back
+target_link_libraries(magadcs_tests PRIVATE magadcs magadcs_options GTest::gtest_main nlohmann_json::nlohmann_json
+                      SQLite::SQLite3)
 target_compile_definitions(magadcs_tests PRIVATE
   MAGADCS_SHARED_DIR="${MAGADCS_SHARED_DIR}"
   MAGADCS_GEOMAGNETISM_DIR="${MAGADCS_GEOMAGNETISM_DIR}"
@@ -68,6 +71,18 @@ add_test(NAME field.embed_rejects_edited_table
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/field/embed_sha_test.cmake)
 set_tests_properties(field.embed_rejects_edited_table PROPERTIES PASS_REGULAR_EXPRESSION
   "igrf14coeffs.txt: SHA-256[\n ]+[0-9a-f]+, but[\n ]+IAGA's igrf14coeffs.txt has[\n ]+8f8d88403028fc4ee92c4f38d97b46e0a87e2cfc496045b43c9e26c1d6b0903c")
+
+# magadcs campaign through the command line (tests/campaign/campaign_cli_test.py): a campaign with
+# its export and rerun, SIGKILL at five random moments and resume, SIGINT, bad input, threads.
+foreach(case run_export_rerun kill_resume interrupt bad_input threads)
+  add_test(NAME campaign.cli_${case}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/campaign/campaign_cli_test.py $<TARGET_FILE:magadcs_cli>
+                   ${case} ${CMAKE_CURRENT_BINARY_DIR}/campaign_cli_${case})
+  set_tests_properties(campaign.cli_${case} PROPERTIES TIMEOUT 300)
+endforeach()
+# 12 s on 2 idle cores, a minute under the sanitizers: `long`, run in the Release phase of the
+# test command (as long.hokiesat_30_days)
+set_tests_properties(campaign.cli_kill_resume PROPERTIES LABELS long)
 
 add_subdirectory(cli)
 add_subdirectory(man)
