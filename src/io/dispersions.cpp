@@ -66,6 +66,22 @@ const std::vector<Dispersible>& dispersible_keys() {
       {"hardware.torquers.blanking_s", {0.0}},
       {"hardware.torquers.resistance_ohm", {}},
       {"hardware.torquers.turns_area_m2", {}},
+      {"hardware.gyro.arw_deg_per_rth", {0.0}},
+      {"hardware.gyro.rrw_deg_per_h_per_rth", {0.0}},
+      {"hardware.gyro.bias_deg_per_h", {0.0, 0.0, 0.0}},
+      {"hardware.gyro.scale_factor", {0.0, 0.0, 0.0}},
+      {"hardware.gyro.misalignment_deg", {0.0, 0.0, 0.0}},
+      {"hardware.gyro.quantum_deg_per_s", {0.0}},
+      {"hardware.gyro.range_deg_per_s", {}},
+      {"hardware.sun_sensors.noise_sigma", {0.0}},
+      {"hardware.sun_sensors.threshold", {}},
+      {"hardware.camera.boresight", {0.0, 0.0, 1.0}},
+      {"hardware.camera.fov_deg", {67.0}},
+      {"hardware.camera.sun_sigma_deg", {0.0}},
+      {"hardware.camera.nadir_sigma_deg", {0.0}},
+      // the filter's first error is a draw of the truth (its settings are the design's)
+      {"hardware.estimator.initial_error_deg", {0.0, 0.0, 0.0}},
+      {"hardware.estimator.initial_bias_estimate_deg_per_h", {}},
   };
   return k;
 }
@@ -76,8 +92,11 @@ bool starts_with(const std::string& s, const std::string& prefix) {
 
 // Why a key of the scenario file is not dispersed (empty: it may be).
 std::string not_dispersed(const std::string& key) {
-  for (const char* p : {"controller", "modes", "attitude.target_q_bo", "hardware.flight_field"}) {
-    if (starts_with(key, p))
+  const bool first_error =
+      key == "hardware.estimator.initial_error_deg" || key == "hardware.estimator.initial_bias_estimate_deg_per_h";
+  for (const char* p : {"controller", "modes", "attitude.target_q_bo", "hardware.flight_field",
+                        "hardware.estimator"}) {
+    if (starts_with(key, p) && !first_error)
       return "is the controller's: the controller is designed once on the nominal scenario and flown on "
              "every "
              "dispersed truth, so its keys are not dispersed";

@@ -3,6 +3,8 @@
 // for bit on 1 and 2 threads, the database refuses another campaign and a newer schema, and a
 // full disk loses no committed run.
 #include <gtest/gtest.h>
+
+#include <algorithm>
 #include <sqlite3.h>
 #include <unistd.h>
 
@@ -50,6 +52,12 @@ hardware:
   magnetometer: {noise_nT_per_rtHz: 50, sample_period_s: 0.5, bias_nT: [300, -200, 150], bias_walk_nT_per_rts: 0.5,
                  scale_factor: [0.002, -0.001, 0.0015], misalignment_deg: [0.5, -0.3, 0.4], quantum_nT: 13, range_nT: 800000}
   torquers: {time_constant_s: 0.01, pwm_levels: 255, duty: 0.8, blanking_s: 0.1, drive: pwm, resistance_ohm: 40, turns_area_m2: 2.5}
+  gyro: {arw_deg_per_rth: 0.3, rrw_deg_per_h_per_rth: 2, bias_deg_per_h: [10, -5, 3], scale_factor: [0.001, 0, 0],
+         misalignment_deg: [0.1, 0, 0], quantum_deg_per_s: 0.001, range_deg_per_s: 250}
+  sun_sensors: {noise_sigma: 0.01, threshold: 0.05, detectors: [{normal: [1, 0, 0]}, {normal: [-1, 0, 0]}, {normal: [0, 1, 0]},
+                {normal: [0, -1, 0]}, {normal: [0, 0, 1]}, {normal: [0, 0, -1]}]}
+  camera: {boresight: [0.94, 0, 0.34], fov_deg: 67, sun_sigma_deg: 0.1, nadir_sigma_deg: 0.2}
+  estimator: {initial_error_deg: [1, 2, 3], initial_bias_estimate_deg_per_h: [1, 1, 1], attitude_sigma0_deg: 5}
 controller: {type: lqr, Q: [3.0e-3, 3.0e-3, 3.0e-3, 1, 1, 1], sample_period_s: 1.0}
 integrator: {method: rk4, step_s: 1}
 duration_s: 100
@@ -195,6 +203,36 @@ std::vector<KeyCase> key_cases() {
        [](const sim::Scenario& sc, int) { return sc.hardware.torquers->resistance_ohm[0]; }},
       {"hardware.torquers.turns_area_m2", "{uniform: {lo: 2.6, hi: 3}}", 1,
        [](const sim::Scenario& sc, int) { return sc.hardware.torquers->turns_area_m2[2]; }},
+      {"hardware.gyro.arw_deg_per_rth", "{uniform: {lo: 0.4, hi: 0.6}}", 1,
+       [](const sim::Scenario& sc, int) { return sc.hardware.gyro->angle_random_walk_rad_rts * 60.0 / kDeg; }},
+      {"hardware.gyro.rrw_deg_per_h_per_rth", "{uniform: {lo: 3, hi: 4}}", 1,
+       [](const sim::Scenario& sc, int) { return sc.hardware.gyro->rate_random_walk_rad_s_rts * 216000.0 / kDeg; }},
+      {"hardware.gyro.bias_deg_per_h", "{normal: {sd: 20}}", 3,
+       [](const sim::Scenario& sc, int j) { return sc.hardware.gyro->bias_radps[j] * 3600.0 / kDeg; }},
+      {"hardware.gyro.scale_factor", "{normal: {sd: 0.001}}", 3,
+       [](const sim::Scenario& sc, int j) { return sc.hardware.gyro->scale_factor[j]; }},
+      {"hardware.gyro.misalignment_deg", "{normal: {sd: 0.1}}", 3,
+       [](const sim::Scenario& sc, int j) { return sc.hardware.gyro->misalignment_rad[j] / kDeg; }},
+      {"hardware.gyro.quantum_deg_per_s", "{uniform: {lo: 0.002, hi: 0.003}}", 1,
+       [](const sim::Scenario& sc, int) { return sc.hardware.gyro->quantum_radps / kDeg; }},
+      {"hardware.gyro.range_deg_per_s", "{uniform: {lo: 100, hi: 200}}", 1,
+       [](const sim::Scenario& sc, int) { return sc.hardware.gyro->range_radps / kDeg; }},
+      {"hardware.sun_sensors.noise_sigma", "{uniform: {lo: 0.02, hi: 0.03}}", 1,
+       [](const sim::Scenario& sc, int) { return sc.hardware.sun_sensors->noise_sigma; }},
+      {"hardware.sun_sensors.threshold", "{uniform: {lo: 0.06, hi: 0.08}}", 1,
+       [](const sim::Scenario& sc, int) { return sc.hardware.sun_sensors->threshold; }},
+      {"hardware.camera.boresight", "{normal: {sd: 0.01}}", 3,
+       [](const sim::Scenario& sc, int j) { return sc.hardware.camera->boresight_body[j]; }},
+      {"hardware.camera.fov_deg", "{uniform: {lo: 60, hi: 66}}", 1,
+       [](const sim::Scenario& sc, int) { return 2.0 * sc.hardware.camera->fov_half_angle_rad / kDeg; }},
+      {"hardware.camera.sun_sigma_deg", "{uniform: {lo: 0.2, hi: 0.3}}", 1,
+       [](const sim::Scenario& sc, int) { return sc.hardware.camera->sun_sigma_rad / kDeg; }},
+      {"hardware.camera.nadir_sigma_deg", "{uniform: {lo: 0.3, hi: 0.4}}", 1,
+       [](const sim::Scenario& sc, int) { return sc.hardware.camera->nadir_sigma_rad / kDeg; }},
+      {"hardware.estimator.initial_error_deg", "{normal: {sd: 2}}", 3,
+       [](const sim::Scenario& sc, int j) { return sc.hardware.estimator->initial_error_rad[j] / kDeg; }},
+      {"hardware.estimator.initial_bias_estimate_deg_per_h", "{normal: {sd: 5}}", 3,
+       [](const sim::Scenario& sc, int j) { return sc.hardware.estimator->initial_rate_error_radps[j] * 3600.0 / kDeg; }},
   };
 }
 
@@ -319,7 +357,8 @@ void expect_error(const std::string& text, const std::string& want) {
 }
 
 TEST(CampaignDispersions, BadInputIsAnErrorNamingFileLineAndKey) {
-  const int line = 29;  // the line of the dispersed key: kEveryKey has 26 lines, then "dispersions:", "seed:"
+  // the line of the dispersed key: kEveryKey's lines, then "dispersions:", "seed:"
+  const int line = static_cast<int>(std::count(kEveryKey.begin(), kEveryKey.end(), '\n')) + 3;
   const std::string at = "bad.yaml:" + std::to_string(line) + ": dispersions.";
   expect_error(with_dispersion(kEveryKey, "spacecraft.nonsense_Am2", "{normal: {sd: 1}}"),
                at + "spacecraft.nonsense_Am2: unknown key: not a numeric key of the scenario's truth model");
