@@ -16,6 +16,7 @@ option(MAGADCS_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(MAGADCS_NATIVE "Compile for this machine's instruction set (-march=native)" ON)
 option(MAGADCS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MAGADCS_LTO "Link-time optimisation in Release builds (lets the simulator inline across layers)" ON)
+option(MAGADCS_MPI "Campaigns across nodes with MPI, where an MPI is found (Debian libopenmpi-dev)" ON)
 option(MAGADCS_FUZZ "Build the libFuzzer harnesses of fuzz/ (clang only; everything under ASan+UBSan)" OFF)
 set(MAGADCS_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
     "The shared/ folder with reference data for tests (tests skip where it is absent)")

@@ -80,6 +80,7 @@ add_library(magadcs
   io/dispersions.cpp
   campaign/campaign.cpp
   campaign/database.cpp
+  campaign/mpi.cpp
   ${builtin_cpp}
   ${report_cpp}
   ${campaign_report_cpp})
@@ -102,6 +103,20 @@ find_package(SQLite3 REQUIRED)
 target_link_libraries(magadcs PUBLIC Eigen3::Eigen $<BUILD_INTERFACE:magadcs_options>
   PRIVATE PkgConfig::ERFA yaml-cpp $<BUILD_INTERFACE:Boost::headers> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
           PkgConfig::NLOPT_CXX SQLite::SQLite3 ${MAGADCS_SLICOT_LIB} ${LAPACK_LIBRARIES} ${MAGADCS_GFORTRAN_LIB})
+# MPI for campaigns across nodes (Debian libopenmpi-dev; campaign/mpi.hpp): optional, and off
+# under the sanitizers (Open MPI's own allocations would be reported as leaks).
+set(MAGADCS_HAVE_MPI OFF)
+if(MAGADCS_MPI AND NOT MAGADCS_SANITIZE AND NOT MAGADCS_FUZZ)
+  find_package(MPI COMPONENTS CXX QUIET)
+  if(MPI_CXX_FOUND)
+    set(MAGADCS_HAVE_MPI ON)
+    target_link_libraries(magadcs PRIVATE MPI::MPI_CXX)
+    set_source_files_properties(campaign/mpi.cpp PROPERTIES COMPILE_DEFINITIONS MAGADCS_HAVE_MPI)
+  else()
+    message(STATUS "MPI not found (Debian libopenmpi-dev): campaigns run on one machine only")
+  endif()
+endif()
+set(MAGADCS_HAVE_MPI ${MAGADCS_HAVE_MPI} PARENT_SCOPE)
 # -fno-math-errno: the library never reads errno, and with it set every std::sqrt carries a
 # compare and a branch to the libm call that would set it (the simulator's hot path has eight).
 target_compile_options(magadcs PRIVATE -fopenmp-simd -fno-math-errno)

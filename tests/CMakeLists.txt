@@ -74,11 +74,11 @@ set_tests_properties(field.embed_rejects_edited_table PROPERTIES PASS_REGULAR_EX
 
 # magadcs campaign through the command line (tests/campaign/campaign_cli_test.py): a campaign with
 # its export and rerun, SIGKILL at five random moments and resume, SIGINT, bad input, threads.
-foreach(case run_export_rerun kill_resume interrupt bad_input threads)
+foreach(case run_export_rerun kill_resume interrupt bad_input threads mpi report)
   add_test(NAME campaign.cli_${case}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/campaign/campaign_cli_test.py $<TARGET_FILE:magadcs_cli>
                    ${case} ${CMAKE_CURRENT_BINARY_DIR}/campaign_cli_${case})
-  set_tests_properties(campaign.cli_${case} PROPERTIES TIMEOUT 300)
+  set_tests_properties(campaign.cli_${case} PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
 endforeach()
 # 12 s on 2 idle cores, a minute under the sanitizers: `long`, run in the Release phase of the
 # test command (as long.hokiesat_30_days)

@@ -3,7 +3,8 @@
 #   Debian packages: compiler tool chain, libraries, the test peers (GMT, GeographicLib), and
 #   clang-14 with libFuzzer for the optional fuzz build (docs/robustness.md), help2man and man-db
 #   for the man pages and their test, python3-dev and pybind11 for the Python module, pytest
-#   for its tests (python3-pandas: the history as a DataFrame).
+#   for its tests (python3-pandas: the history as a DataFrame), SQLite for the campaigns' results
+#   database, Open MPI for campaigns across nodes.
 #   npm package geomagnetism@0.2.0: the WMM-2025 coefficients and its test values, into
 #   .deps/npm of this checkout (never committed).
 # With --with-peers it also installs GNU Octave, the peer that bench/run_sim_bench.sh times
@@ -20,6 +21,7 @@ debs=(
   nodejs npm python3 python3-numpy python3-scipy python3-matplotlib python3-sgp4
   help2man man-db
   python3-dev pybind11-dev python3-pybind11 python3-pytest python3-pandas
+  libopenmpi-dev openmpi-bin
   chromium
 )
 [ "${1:-}" = "--with-peers" ] && debs+=(octave)

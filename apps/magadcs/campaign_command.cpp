@@ -4,10 +4,14 @@
 //   magadcs campaign resume DIR [-j N] [--progress]
 //   magadcs campaign rerun DIR --run I [-o OUT]
 //   magadcs campaign export DIR [-o FILE]
+//   magadcs campaign report DIR [-o OUT]
+// and under an MPI launcher (mpirun -n N magadcs campaign ...), the runs over its ranks.
 #include <unistd.h>
 
 #include <atomic>
 #include <chrono>
+#include <cstdlib>
+#include <functional>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -20,6 +24,8 @@
 #include "commands.hpp"
 #include "magadcs/campaign/campaign.hpp"
 #include "magadcs/campaign/database.hpp"
+#include "magadcs/campaign/mpi.hpp"
+#include "magadcs/io/campaign_report.hpp"
 #include "magadcs/error.hpp"
 #include "magadcs/io/results.hpp"
 
@@ -121,6 +127,74 @@ int run_missing(const campaign::Campaign& c, campaign::Database& db, unsigned th
   return 0;
 }
 
+// Under an MPI launcher with more than one rank (campaign/mpi.hpp): rank 0 makes the campaign
+// and its database with `make` (an Error there is printed and stops every rank with status 2),
+// every rank gets the campaign, and the runs go over the ranks. Only rank 0 prints.
+using MakeOnRank0 = std::function<void(std::unique_ptr<campaign::Campaign>&, std::optional<campaign::Database>&)>;
+int run_distributed(const MakeOnRank0& make, unsigned threads, bool progress_flag) {
+  campaign::MpiSession session;
+  std::unique_ptr<campaign::Campaign> own;
+  std::optional<campaign::Database> db;
+  bool failed = false;
+  if (session.rank() == 0) {
+    try {
+      make(own, db);
+    } catch (const Error& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      (void)campaign::share_campaign(session, nullptr, &failed);
+      return 2;
+    }
+    (void)campaign::share_campaign(session, own.get(), &failed);
+  } else {
+    own = campaign::share_campaign(session, nullptr, &failed);
+    if (failed) return 2;
+  }
+  const bool root = session.rank() == 0;
+  const std::uint64_t before = root ? db->runs() - db->missing().size() : 0;
+  Progress progress(root && (progress_flag || isatty(STDERR_FILENO) != 0), before);
+  campaign::RunOptions o;
+  o.threads = threads;
+  o.cancel = &g_interrupted;
+  if (root) o.progress = [&](std::uint64_t d, std::uint64_t t, std::uint64_t f) { progress(d, t, f); };
+  const auto t0 = std::chrono::steady_clock::now();
+  campaign::RunOutcome r;
+  {
+    const InterruptGuard guard;
+    try {
+      r = campaign::run_campaign_mpi(session, *own, root ? &*db : nullptr, o);
+    } catch (const std::exception& e) {
+      progress.end();
+      std::cerr << "error: rank " << session.rank() << ": " << e.what() << "\n";
+      campaign::MpiSession::abort(1);
+    }
+  }
+  progress.end();
+  if (!root) return 0;
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::string dir = std::filesystem::path(db->path()).parent_path().string();
+  std::cerr << "campaign: " << r.ran << " runs in " << format_number(wall, 4) << " s over " << session.size()
+            << " MPI ranks (" << r.failed << " failed); " << db->count() << " of " << db->runs() << " in "
+            << db->path() << "\n";
+  if (r.interrupted) {
+    std::cerr << "campaign: interrupted: " << r.missing << " runs not run; continue with magadcs campaign resume "
+              << dir << "\n";
+    return 130;
+  }
+  return 0;
+}
+
+// Whether to go over MPI ranks: under a launcher, where the build has MPI; a launcher's several
+// ranks without it would each run the whole campaign into one folder, so that is an Error.
+bool distributed() {
+  if (!campaign::under_mpi_launcher()) return false;
+  if (campaign::mpi_built()) return true;
+  const char* n = std::getenv("OMPI_COMM_WORLD_SIZE");
+  if (n != nullptr && std::atoi(n) > 1)
+    throw Error("campaign: started by mpirun with " + std::string(n) +
+                " ranks, but this magadcs was built without MPI (Debian libopenmpi-dev)");
+  return false;
+}
+
 campaign::Campaign campaign_of(const campaign::Database& db) {
   const campaign::CampaignInfo& i = db.info();
   return campaign::Campaign(i.scenario_text, i.source, i.base_dir, i.seed);
@@ -153,6 +227,8 @@ std::function<int()> add_campaign_command(CLI::App& app) {
       "every 0.5 s; a killed campaign keeps every committed run, and `campaign resume DIR` runs the\n"
       "rest. Run i is a function of the scenario, the seed and i alone, on any number of threads.\n"
       "Ctrl-C stops handing out runs, commits those in flight and exits with status 130.\n"
+      "Under an MPI launcher (mpirun -n N magadcs campaign ...) the runs go over its ranks, rank 0\n"
+      "writing the database; -j is then the threads of each rank (default: the cores over the ranks).\n"
       "Exit status 2 for bad input (a bad dispersion, a folder holding another campaign).");
 
   CLI::App* resume = sub->add_subcommand("resume", "Run the runs a campaign folder is missing");
@@ -171,10 +247,26 @@ std::function<int()> add_campaign_command(CLI::App& app) {
   exp->add_option("dir", a->dir, "Campaign folder")->required();
   exp->add_option("-o,--output", a->out, "The JSON file (default DIR/campaign.json)");
 
-  return [a, sub, resume, rerun, exp]() -> int {
-    const bool has_sub = resume->parsed() || rerun->parsed() || exp->parsed();
+  CLI::App* rep = sub->add_subcommand(
+      "report", "The campaign's statistics and plots: percentiles with intervals, histograms, worst runs");
+  rep->add_option("dir", a->dir, "Campaign folder")->required();
+  rep->add_option("-o,--output", a->out, "Report folder (default DIR/report)");
+  rep->footer(
+      "Exports DIR/campaign.json, then writes OUT/statistics.json and OUT/campaign_report.html with its\n"
+      "plots in OUT/plots/ (docs/campaign.md, \"Statistics\"). Needs /usr/bin/python3 with matplotlib.");
+
+  return [a, sub, resume, rerun, exp, rep]() -> int {
+    const bool has_sub = resume->parsed() || rerun->parsed() || exp->parsed() || rep->parsed();
     if (has_sub && !a->scenario.empty())
       throw Error("campaign: give a scenario file or a subcommand (resume, rerun, export), not both");
+    if (resume->parsed() && distributed()) {
+      return run_distributed(
+          [&](std::unique_ptr<campaign::Campaign>& c, std::optional<campaign::Database>& db) {
+            db.emplace(campaign::Database::open(a->dir));
+            c = std::make_unique<campaign::Campaign>(campaign_of(*db));
+          },
+          a->threads, a->progress);
+    }
     if (resume->parsed()) {
       campaign::Database db = campaign::Database::open(a->dir);
       const campaign::Campaign c = campaign_of(db);
@@ -215,10 +307,11 @@ std::function<int()> add_campaign_command(CLI::App& app) {
                 << (r.failure ? " (a failed run: " + *r.failure + ")" : std::string()) << "\n";
       return 0;
     }
-    if (exp->parsed()) {
+    if (exp->parsed() || rep->parsed()) {
       const campaign::Database db = campaign::Database::open(a->dir, campaign::Database::Access::read);
-      const std::string out =
-          a->out.empty() ? (std::filesystem::path(a->dir) / "campaign.json").string() : a->out;
+      const std::string out = a->out.empty() || rep->parsed()
+                                  ? (std::filesystem::path(a->dir) / "campaign.json").string()
+                                  : a->out;
       const std::string tmp = out + ".partial";
       {
         std::ofstream f(tmp, std::ios::binary);
@@ -229,6 +322,14 @@ std::function<int()> add_campaign_command(CLI::App& app) {
       }
       std::filesystem::rename(tmp, out);
       std::cerr << "wrote " << out << " (" << db.count() << " runs)\n";
+      if (rep->parsed()) {
+        const std::string dir = a->out.empty() ? (std::filesystem::path(a->dir) / "report").string() : a->out;
+        io::CampaignReportOptions ro;
+        ro.campaign_dir = a->dir;
+        const io::CampaignReportFiles f = io::write_campaign_report(out, dir, ro);
+        std::cerr << "wrote " << f.statistics_json << "\n";
+        std::cout << "report: " << f.html << "\n";
+      }
       return 0;
     }
     if (a->scenario.empty())
@@ -236,6 +337,14 @@ std::function<int()> add_campaign_command(CLI::App& app) {
           "campaign: give a scenario file (campaign SCENARIO -n RUNS -o DIR), or resume, rerun or export");
     if (a->runs == 0) throw Error("campaign: -n RUNS: give the number of runs (at least 1)");
     if (a->dir.empty()) throw Error("campaign: -o DIR: give the campaign folder");
+    if (distributed()) {
+      return run_distributed(
+          [&](std::unique_ptr<campaign::Campaign>& c, std::optional<campaign::Database>& db) {
+            c = std::make_unique<campaign::Campaign>(campaign::Campaign::from_file(a->scenario, a->seed));
+            db.emplace(campaign::Database::create(a->dir, *c, a->runs));
+          },
+          a->threads, a->progress);
+    }
     const campaign::Campaign c = campaign::Campaign::from_file(a->scenario, a->seed);
     campaign::Database db = campaign::Database::create(a->dir, c, a->runs);
     (void)sub;

@@ -331,6 +331,30 @@ void MpiSession::abort(int code) {
   std::abort();
 }
 
+std::unique_ptr<Campaign> share_campaign(const MpiSession& s, const Campaign* on_rank0, bool* failed) {
+  std::vector<char> b;
+  if (s.rank() == 0 && on_rank0 != nullptr) {
+    put<std::uint8_t>(b, 1);
+    put_string(b, on_rank0->text());
+    put_string(b, on_rank0->source());
+    put_string(b, on_rank0->base_dir());
+    put(b, on_rank0->seed());
+  } else if (s.rank() == 0) {
+    put<std::uint8_t>(b, 0);
+  }
+  std::uint64_t n = b.size();
+  check(MPI_Bcast(&n, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD), "sharing the campaign");
+  b.resize(n);
+  check(MPI_Bcast(b.data(), static_cast<int>(n), MPI_BYTE, 0, MPI_COMM_WORLD), "sharing the campaign");
+  Reader rd(b);
+  const bool ok = rd.get<std::uint8_t>() != 0;
+  if (failed) *failed = !ok;
+  if (!ok || s.rank() == 0) return nullptr;
+  std::string text = rd.get_string(), source = rd.get_string(), base = rd.get_string();
+  const auto seed = rd.get<std::uint64_t>();
+  return std::make_unique<Campaign>(std::move(text), std::move(source), std::move(base), seed);
+}
+
 RunOutcome run_campaign_mpi(const MpiSession& s, const Campaign& c, Database* db, const RunOptions& options) {
   if (s.rank() == 0) {
     if (db == nullptr) throw Error("campaign (MPI): rank 0 needs the database");
@@ -345,6 +369,9 @@ MpiSession::MpiSession() {
 }
 MpiSession::~MpiSession() = default;
 void MpiSession::abort(int) { std::abort(); }
+std::unique_ptr<Campaign> share_campaign(const MpiSession&, const Campaign*, bool*) {
+  throw Error("campaign: this magadcs was built without MPI");
+}
 RunOutcome run_campaign_mpi(const MpiSession&, const Campaign&, Database*, const RunOptions&) {
   throw Error("campaign: this magadcs was built without MPI");
 }

@@ -13,6 +13,11 @@ interrupt         SIGINT: exit status 130, the database consistent, a resume com
 bad_input         a dispersion on an unknown key and a negative sd (FILE:LINE: KEY), a folder
                   holding another campaign, a database of a newer schema: exit 2, nothing lost
 threads           1 and 2 threads through the command line give identical databases
+mpi               1 thread, 2 threads and `mpirun -n 2 --oversubscribe` give identical databases,
+                  and a resume over MPI completes a campaign begun on threads (exit 77, skipped,
+                  where mpirun is absent or this magadcs was built without MPI)
+report            `campaign report`: the statistics and the page, its numbers those of numpy on
+                  the database's values
 """
 import json
 import math
@@ -264,6 +269,79 @@ def case_threads():
     run("campaign", sc, "-n", "200", "-o", a, "-j", "1")
     run("campaign", sc, "-n", "200", "-o", b, "-j", "2")
     same_databases(a, b, 200)
+
+
+def mpirun(*args, want=0):
+    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+               OMPI_MCA_rmaps_base_oversubscribe="1")
+    p = subprocess.run(["mpirun", "--oversubscribe", "-n", "2", BIN, *args], capture_output=True, text=True, env=env,
+                       timeout=240)
+    if want is not None and p.returncode != want:
+        fail("mpirun -n 2 %s: exit %d, want %d\nstdout: %s\nstderr: %s"
+             % (" ".join(args), p.returncode, want, p.stdout, p.stderr))
+    return p
+
+
+def case_mpi():
+    if shutil.which("mpirun") is None:
+        print("SKIP: mpirun absent (Debian openmpi-bin)")
+        sys.exit(77)
+    sc = scenario(600)
+    a, b, m = os.path.join(WORK, "j1"), os.path.join(WORK, "j2"), os.path.join(WORK, "mpi2")
+    run("campaign", sc, "-n", "200", "-o", a, "-j", "1")
+    run("campaign", sc, "-n", "200", "-o", b, "-j", "2")
+    p = mpirun("campaign", sc, "-n", "200", "-o", m, "-j", "1", want=None)
+    if p.returncode != 0 and "built without MPI" in p.stderr:
+        print("SKIP: this magadcs was built without MPI")
+        sys.exit(77)
+    if p.returncode != 0:
+        fail("mpirun: exit %d\n%s" % (p.returncode, p.stderr))
+    if "over 2 MPI ranks" not in p.stderr:
+        fail("the campaign did not run over two ranks: " + p.stderr)
+    same_databases(a, b, 200)
+    same_databases(a, m, 200)
+    # a campaign begun on one thread and interrupted, resumed over MPI
+    r = os.path.join(WORK, "resumed")
+    run("campaign", sc, "-n", "120", "-o", r, "-j", "1")
+    db = sqlite3.connect(os.path.join(r, "campaign.sqlite"))
+    db.execute("UPDATE campaign SET runs = 200")  # as a campaign asked for 200 and stopped at 120
+    db.commit()
+    db.close()
+    p = mpirun("campaign", "resume", r, "-j", "1")
+    if "80 runs" not in p.stderr:
+        fail("the resume over MPI ran other than the 80 missing runs: " + p.stderr)
+    same_databases(a, r, 200)
+    # bad input on rank 0 stops every rank with status 2 and the message
+    p = mpirun("campaign", os.path.join(WORK, "nosuch.yaml"), "-n", "10", "-o", os.path.join(WORK, "x"), want=None)
+    if p.returncode == 0 or "nosuch.yaml" not in p.stderr:
+        fail("mpirun with a missing scenario: exit %d\n%s" % (p.returncode, p.stderr))
+
+
+def case_report():
+    import numpy as np
+    sc = scenario(600)
+    d = os.path.join(WORK, "c")
+    run("campaign", sc, "-n", "300", "-o", d, "-j", "2")
+    p = run("campaign", "report", d)
+    html = os.path.join(d, "report", "campaign_report.html")
+    if "report: " + html not in p.stdout or not os.path.isfile(html):
+        fail("no report page: " + p.stdout + p.stderr)
+    with open(os.path.join(d, "report", "statistics.json")) as f:
+        st = json.load(f)
+    con = sqlite3.connect(os.path.join(d, "campaign.sqlite"))
+    v = np.array([r[0] for r in con.execute("SELECT final_error_rad FROM runs WHERE final_error_rad IS NOT NULL")])
+    con.close()
+    figs = st["figures"] if isinstance(st.get("figures"), dict) else {f["name"]: f for f in st["figures"]}
+    fe = figs["final_error_rad"]
+    pcts = {round(float(q["p"]), 6): q["value"] for q in fe["percentiles"]}
+    for q in (50.0, 90.0, 99.0):
+        want = float(np.percentile(v, q))
+        if abs(pcts[q] - want) > 1e-12 * max(1.0, abs(want)):
+            fail("p%g of final_error_rad: report %r, numpy %r" % (q, pcts[q], want))
+    with open(html) as f:
+        page = f.read()
+    if "campaign rerun" not in page:
+        fail("the page lists no rerun commands")
 
 
 shutil.rmtree(WORK, ignore_errors=True)

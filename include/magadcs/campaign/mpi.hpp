@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,12 @@ std::vector<char> serialise(const RunRecord& r);
 // Appends the records of `bytes` (one or more serialise() outputs back to back) to out.
 // Throws Error for bytes that are not such records.
 void deserialise(const std::vector<char>& bytes, std::vector<RunRecord>& out);
+
+// The campaign rank 0 holds, on every rank: rank 0 passes it (or nullptr where it could not
+// make it, after printing why: every rank then gets nullptr and stops) and gets nullptr back;
+// the others pass nullptr and get their copy, made from rank 0's scenario text, source, folder
+// and seed (the controller designed again, the same design).
+std::unique_ptr<Campaign> share_campaign(const MpiSession& session, const Campaign* on_rank0, bool* failed);
 
 // Runs the database's missing runs over the session's ranks. Rank 0 passes the database, every
 // other rank nullptr; options.threads is the simulation threads of each rank (0: the cores
