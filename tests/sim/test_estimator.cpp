@@ -56,12 +56,12 @@ sim::Result run_text(const std::string& text) {
 
 // Ideal sensors and a filter that starts on the truth (and is told so: a small first
 // covariance): the loop on the estimate is the loop on the truth. The estimate's error is the
-// trapezoid-and-coning propagation's over each 1 s period (about 1e-11 rad, corrected by the
-// exact vectors at each cycle); 1e-9 rad bounds what it moves the closed loop in five orbits.
+// propagation's over each 1 s period (the rate linear over it, with the coning term: about 1e-11
+// rad, corrected by the exact vectors at each cycle); 1e-9 rad bounds what it moves the closed loop in five orbits.
 // The same run with a 1 deg initial error must differ: the law does read the estimate.
 // Eclipses are off (no environment section): in umbra the magnetometer alone leaves the attitude
-// about B to the gyro's propagation, whose error of 3e-12 rad a period adds up to 7e-9 rad over
-// the 35-min eclipse (measured).
+// about B to the gyro's propagation, whose error of some 3e-12 rad a period adds up to 7e-9 rad
+// over the 35-min eclipse (measured with the trapezoid of two readings).
 TEST(EstimatorLoop, IdealSensorsMatchTheTrueStateRun) {
   const auto sunlit = [](const std::string& text) { return test::replace_first(text, "environment: {eclipses: conical}\n", ""); };
   const sim::Result truth = run_text(sunlit(hokiesat(5, "")));
@@ -180,10 +180,9 @@ TEST(EstimatorLoop, FiftyRunCampaignIsConsistent) {
   std::cout << "[ measured ] mean NEES in [" << lo << ", " << hi << "] at " << 100.0 * frac << " % of "
             << counted << " times after 600 s; grand mean " << grand / static_cast<double>(counted)
             << " (6 when consistent); final bias outside 3 sigma: " << bias_outside << " of " << 3 * kRuns << "\n";
-  // Issue 17 asks for 95 %: measured 94.7 % (mean 5.80, slightly conservative: the trapezoid's
-  // increments share a gyro reading, which the filter's white-noise model does not know). The
-  // bound below holds what is reached; the 95 % is open (docs/determination.md).
-  EXPECT_GE(frac, 0.93);
+  // (a propagation by the trapezoid of two readings, whose increments share a reading that the
+  // filter's white-noise model does not know, measured 94.7 % with a mean of 5.80)
+  EXPECT_GE(frac, 0.95);
   EXPECT_LE(bias_outside, 3);
 }
 

@@ -7,8 +7,10 @@
 //     equations (eq. 3.34) over the last period for the rate from its own model: inertia,
 //     gravity gradient (eq. 3.43) at the estimated attitude and the moment it applied times the
 //     field it read (eq. 3.45), held over the period;
-//  2. the filter propagates from t_(k-1) to t_k with the mean of the rates at both ends (the
-//     trapezoid: second order in T, where holding the first reading would be first order);
+//  2. the filter propagates from t_(k-1) to t_k with the rate at t_(k-1) and its change over
+//     the period by Euler's equations with the model's torque (second order in T, where holding
+//     the reading would be first order; the gyro's noise enters once a period, as the filter's
+//     white-noise model has it), with the two-sample coning term;
 //  3. it updates with each vector measured at t_k: the magnetometer's field direction against
 //     the reference field (the flight software's model, sim::Hardware::flight_field, where it
 //     has one, else the true field: a perfect model), the coarse Sun sensors' direction (least
@@ -49,7 +51,7 @@ namespace magadcs::sim {
 // the filter's gain stays finite.
 inline constexpr double kMinVectorSigma_rad = 1e-7;
 // The smallest angle random walk the filter assumes [rad/s^(1/2)]: the propagation's own error
-// (the trapezoid over a period) for an ideal gyro or rate model, so that the filter never
+// (a rate linear over each period) for an ideal gyro or rate model, so that the filter never
 // trusts its propagation more than the vectors and keeps following them.
 inline constexpr double kMinAngleRandomWalk_rad_rts = 1e-7;
 
@@ -142,6 +144,7 @@ class FlightEstimator {
   Eigen::Vector3d w_last_ = Eigen::Vector3d::Zero();  // the gyro's or the model's rate at t_(k-1)
   Eigen::Vector3d m_last_ = Eigen::Vector3d::Zero();  // the moment applied from t_(k-1)
   Eigen::Vector3d B_last_ = Eigen::Vector3d::Zero();  // the field read at t_(k-1)
+  Eigen::Vector3d r_last_ = Eigen::Vector3d::Zero();  // the position at t_(k-1)
   // the last cycle's truth, for record()
   Quaternion q_true_;
   Eigen::Vector3d w_true_ = Eigen::Vector3d::Zero(), w_est_ = Eigen::Vector3d::Zero(), b_true_ = Eigen::Vector3d::Zero();
