@@ -22,8 +22,8 @@
 //   q <- dq(x_theta) * q (normalised), b <- b + x_b,  P <- (1 - K H) P (1 - K H)^T + K R K^T
 // (Joseph's form, which keeps P symmetric and positive definite).
 // The gyro-less variant is the same filter propagated with a rate that is not measured (the
-// dynamics model's): give it as w_meas with the bias states held (sigma_u = 0 and zero initial
-// bias variance), and sigma_v the uncertainty of that rate.
+// dynamics model's) as w_meas: the bias states then carry the error of that rate, a random walk
+// of density sigma_u, and set_bias() moves their estimate into the model (sim/estimator.hpp).
 #pragma once
 
 #include <Eigen/Core>
