@@ -21,6 +21,7 @@
 #include <thread>
 
 #include "magadcs/campaign/database.hpp"
+#include "committer.hpp"
 #include "magadcs/error.hpp"
 
 namespace magadcs::campaign {
@@ -144,7 +145,6 @@ RunRecord Campaign::run(std::uint64_t index, sim::SampleSink* sink, sim::Result*
 
 RunOutcome run_campaign(const Campaign& c, Database& db, const RunOptions& options) {
   const std::vector<std::uint64_t> todo = db.missing();
-  RunOutcome out;
   unsigned n_threads = options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
   n_threads = static_cast<unsigned>(std::min<std::size_t>(n_threads, std::max<std::size_t>(todo.size(), 1)));
   std::atomic<std::size_t> next{0};
@@ -171,17 +171,12 @@ RunOutcome run_campaign(const Campaign& c, Database& db, const RunOptions& optio
     }
     cv.notify_one();
   };
-  std::uint64_t in_db = db.runs() - todo.size();
-  std::uint64_t failed_total = 0;
-  std::exception_ptr write_error;
+  detail::Committer writer(db, options, db.runs() - todo.size());
   {
     std::vector<std::jthread> pool;
     pool.reserve(n_threads);
     for (unsigned i = 0; i < n_threads && !todo.empty(); ++i) pool.emplace_back(worker);
     const unsigned started = static_cast<unsigned>(pool.size());
-    std::vector<RunRecord> pending;
-    auto last_commit = std::chrono::steady_clock::now();
-    const auto interval = std::chrono::duration<double>(options.commit_interval_s);
     for (;;) {
       bool all_done = false;
       {
@@ -189,43 +184,21 @@ RunOutcome run_campaign(const Campaign& c, Database& db, const RunOptions& optio
         cv.wait_for(lock, std::chrono::milliseconds(50),
                     [&] { return !queue.empty() || finished == started; });
         while (!queue.empty()) {
-          pending.push_back(std::move(queue.front()));
+          writer.add(std::move(queue.front()));
           queue.pop_front();
         }
         all_done = finished == started;
       }
-      const auto now = std::chrono::steady_clock::now();
-      while (!pending.empty() &&
-             (all_done || now - last_commit >= interval || pending.size() >= options.max_batch)) {
-        const std::size_t n = std::min(pending.size(), options.max_batch);
-        std::vector<RunRecord> batch(
-            std::make_move_iterator(pending.begin()),
-            std::make_move_iterator(pending.begin() + static_cast<std::ptrdiff_t>(n)));
-        try {
-          db.write(batch);
-        } catch (...) {
-          write_error = std::current_exception();
-          stop_writing = true;
-          break;
-        }
-        pending.erase(pending.begin(), pending.begin() + static_cast<std::ptrdiff_t>(n));
-        for (const RunRecord& r : batch) failed_total += r.failure ? 1 : 0;
-        out.ran += n;
-        in_db += n;
-        last_commit = now;
-        if (options.progress) options.progress(in_db, db.runs(), failed_total);
+      if (!writer.commit_due(all_done)) {
+        stop_writing = true;
+        break;
       }
-      if (write_error || all_done) break;
+      if (all_done) break;
     }
     // the pool stops here (jthread joins): after a failed write the workers finish their run
     // in flight and take no other
   }
-  if (write_error) std::rethrow_exception(write_error);
-  out.failed = failed_total;
-  out.missing = db.runs() - in_db;
-  out.interrupted = cancelled() && out.missing > 0;
-  if (options.progress) options.progress(in_db, db.runs(), failed_total);
-  return out;
+  return writer.finish(cancelled());
 }
 
 std::string export_json(const Database& db) {

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "magadcs/error.hpp"
+#include "committer.hpp"
 
 #ifdef MAGADCS_HAVE_MPI
 #include <mpi.h>
@@ -137,7 +138,6 @@ RunOutcome worker(const Campaign& c, const RunOptions& options) {
 
 RunOutcome coordinator(const MpiSession& s, const Campaign& c, Database& db, const RunOptions& options) {
   const std::vector<std::uint64_t> todo = db.missing();
-  RunOutcome out;
   const unsigned n_local = threads_of(options);
   const std::size_t chunk = 2;  // runs a rank asks for at once: small, so that the ends stay even
   std::mutex m;
@@ -174,15 +174,12 @@ RunOutcome coordinator(const MpiSession& s, const Campaign& c, Database& db, con
     }
     cv.notify_one();
   };
-  std::uint64_t in_db = db.runs() - todo.size(), failed = 0;
-  std::exception_ptr write_error;
+  detail::Committer writer(db, options, db.runs() - todo.size());
   int remote_active = s.size() - 1;
   {
     std::vector<std::jthread> pool;
     for (unsigned k = 0; k < n_local; ++k) pool.emplace_back(local);
-    std::vector<RunRecord> pending;
-    auto last_commit = std::chrono::steady_clock::now();
-    const auto interval = std::chrono::duration<double>(options.commit_interval_s);
+    std::vector<RunRecord> received;
     for (;;) {
       // the other ranks' messages: their records in, their next runs out
       for (;;) {
@@ -195,7 +192,9 @@ RunOutcome coordinator(const MpiSession& s, const Campaign& c, Database& db, con
         std::vector<char> bytes(static_cast<std::size_t>(count));
         check(MPI_Recv(bytes.data(), count, MPI_BYTE, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE),
               "receiving results");
-        deserialise(bytes, pending);
+        received.clear();
+        deserialise(bytes, received);
+        for (RunRecord& r : received) writer.add(std::move(r));
         if (st.MPI_TAG == kTagLast) {
           --remote_active;
           continue;
@@ -214,42 +213,20 @@ RunOutcome coordinator(const MpiSession& s, const Campaign& c, Database& db, con
         std::unique_lock<std::mutex> lock(m);
         cv.wait_for(lock, std::chrono::milliseconds(1), [&] { return !local_done.empty(); });
         while (!local_done.empty()) {
-          pending.push_back(std::move(local_done.front()));
+          writer.add(std::move(local_done.front()));
           local_done.pop_front();
         }
         local_all_done = local_finished == n_local;
       }
       const bool all_done = local_all_done && remote_active == 0;
-      const auto now = std::chrono::steady_clock::now();
-      while (!write_error && !pending.empty() &&
-             (all_done || now - last_commit >= interval || pending.size() >= options.max_batch)) {
-        const std::size_t n = std::min(pending.size(), options.max_batch);
-        std::vector<RunRecord> batch(std::make_move_iterator(pending.begin()),
-                                     std::make_move_iterator(pending.begin() + static_cast<std::ptrdiff_t>(n)));
-        try {
-          db.write(batch);
-        } catch (...) {
-          write_error = std::current_exception();
-          const std::lock_guard<std::mutex> lock(m);
-          stop = true;
-          break;
-        }
-        pending.erase(pending.begin(), pending.begin() + static_cast<std::ptrdiff_t>(n));
-        for (const RunRecord& r : batch) failed += r.failure ? 1 : 0;
-        out.ran += n;
-        in_db += n;
-        last_commit = now;
-        if (options.progress) options.progress(in_db, db.runs(), failed);
+      if (!writer.commit_due(all_done)) {
+        const std::lock_guard<std::mutex> lock(m);
+        stop = true;  // hand out nothing more; the ranks are told to stop as they ask
       }
-      if (all_done && (pending.empty() || write_error)) break;
+      if (all_done && (writer.empty() || writer.failed_write())) break;
     }
   }
-  if (write_error) std::rethrow_exception(write_error);
-  out.failed = failed;
-  out.missing = db.runs() - in_db;
-  out.interrupted = cancelled() && out.missing > 0;
-  if (options.progress) options.progress(in_db, db.runs(), failed);
-  return out;
+  return writer.finish(cancelled());
 }
 #endif
 
