@@ -18,6 +18,7 @@ option(MAGADCS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 option(MAGADCS_LTO "Link-time optimisation in Release builds (lets the simulator inline across layers)" ON)
 option(MAGADCS_MPI "Campaigns across nodes with MPI, where an MPI is found (Debian libopenmpi-dev)" ON)
 option(MAGADCS_FUZZ "Build the libFuzzer harnesses of fuzz/ (clang only; everything under ASan+UBSan)" OFF)
+option(MAGADCS_WERROR "Treat every compiler warning as an error (tools/test.sh sets it: the build stays free of warnings)" OFF)
 set(MAGADCS_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
     "The shared/ folder with reference data for tests (tests skip where it is absent)")
 set(MAGADCS_GEOMAGNETISM_DIR "${CMAKE_SOURCE_DIR}/.deps/npm/node_modules/geomagnetism" CACHE PATH
@@ -28,6 +29,9 @@ set(magadcs_warnings -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-co
     -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
 add_library(magadcs_options INTERFACE)
 target_compile_options(magadcs_options INTERFACE ${magadcs_warnings})
+if(MAGADCS_WERROR)
+  target_compile_options(magadcs_options INTERFACE -Werror)
+endif()
 if(MAGADCS_NATIVE)
   target_compile_options(magadcs_options INTERFACE -march=native)
 endif()

@@ -40,7 +40,7 @@ const campaign::Campaign& hokiesat() {
 void BM_bare_simulate_per_run(benchmark::State& state) {
   const campaign::Campaign& c = hokiesat();
   std::vector<sim::Scenario> truths;
-  for (std::uint64_t i = 0; i < kRuns; ++i) truths.push_back(c.truth(i).loaded.scenario);
+  for (std::uint64_t i = 0; i < kRuns; ++i) truths.push_back(c.truth(i).config.scenario);
   double wall = 0.0, cpu = 0.0;
   long n = 0;
   for (auto _ : state) {
@@ -64,7 +64,7 @@ BENCHMARK(BM_bare_simulate_per_run)->Unit(benchmark::kMillisecond)->UseRealTime(
 void BM_truth_per_run(benchmark::State& state) {
   const campaign::Campaign& c = hokiesat();
   std::uint64_t i = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(c.truth(i++ % kRuns).loaded.scenario.duration_s);
+  for (auto _ : state) benchmark::DoNotOptimize(c.truth(i++ % kRuns).config.scenario.duration_s);
 }
 BENCHMARK(BM_truth_per_run)->Unit(benchmark::kMicrosecond);
 

@@ -32,6 +32,7 @@
 #include "magadcs/design/floquet.hpp"
 #include "magadcs/design/periodic_riccati.hpp"
 #include "magadcs/design/tune.hpp"
+#include "magadcs/assemble/assemble.hpp"
 #include "magadcs/io/scenario.hpp"
 #include "magadcs/design/optimize.hpp"
 #include "magadcs/field/dipole.hpp"
@@ -187,7 +188,7 @@ void BM_magadcs_periodic_lqr_design_hokiesat(benchmark::State& state) {
   text << f.rdbuf();
   std::string yaml = text.str();
   yaml.replace(yaml.find("type: lqr"), 9, "type: periodic_lqr");
-  const io::LoadedScenario ls = io::parse_scenario(yaml, path, std::string(MAGADCS_SOURCE_DIR) + "/examples/thesis");
+  const assemble::LoadedScenario ls = assemble::parse_scenario(yaml, path, std::string(MAGADCS_SOURCE_DIR) + "/examples/thesis");
   double rho = 0.0;
   for (auto _ : state) {
     const Design d = design(ls.scenario, ls.design);
@@ -202,7 +203,7 @@ BENCHMARK(BM_magadcs_periodic_lqr_design_hokiesat)->Unit(benchmark::kMillisecond
 // magadcs tune on the CubeSat example with examples/requirements/cubesat.yaml (each design one
 // nonlinear run of 4 orbits).
 void BM_magadcs_tune_cubesat(benchmark::State& state) {
-  const io::LoadedScenario ls = io::load_scenario(std::string(MAGADCS_SOURCE_DIR) + "/examples/cubesat_wmm2025.yaml");
+  const assemble::LoadedScenario ls = assemble::load_scenario(std::string(MAGADCS_SOURCE_DIR) + "/examples/cubesat_wmm2025.yaml");
   const Requirements req = io::load_requirements(std::string(MAGADCS_SOURCE_DIR) + "/examples/requirements/cubesat.yaml");
   TuneResult r;
   for (auto _ : state) {

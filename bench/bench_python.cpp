@@ -25,6 +25,7 @@
 
 #include "magadcs/field/loaders.hpp"
 #include "magadcs/field/model.hpp"
+#include "magadcs/assemble/assemble.hpp"
 #include "magadcs/io/scenario.hpp"
 #include "magadcs/sim/simulator.hpp"
 
@@ -118,7 +119,7 @@ BENCHMARK(BM_python_ecef_batch_1e5)->UseManualTime()->Iterations(1)->Unit(benchm
 
 void BM_cpp_simulate(benchmark::State& state) {
   for (auto _ : state) {
-    const magadcs::io::LoadedScenario ls = magadcs::io::load_scenario(scenario_file());
+    const magadcs::assemble::LoadedScenario ls = magadcs::assemble::load_scenario(scenario_file());
     benchmark::DoNotOptimize(magadcs::sim::simulate(ls.scenario, *ls.controller).summary.final_error_rad);
   }
 }

@@ -24,6 +24,7 @@
 #include "magadcs/orbit/tle.hpp"
 #include "magadcs/field/loaders.hpp"
 #include "magadcs/orbit/elements.hpp"
+#include "magadcs/assemble/assemble.hpp"
 #include "magadcs/io/scenario.hpp"
 #include "magadcs/sim/simulator.hpp"
 
@@ -138,8 +139,8 @@ BENCHMARK(BM_magadcs_rk4_1s_dipole_hardware_loop)->Unit(benchmark::kMillisecond)
 // to degree 10) with the App. A.3 sensors (magnetometer, Sun and horizon camera, six coarse Sun
 // sensors, gyros) and the MEKF, beside the same day on the true state in the same run. The bound
 // of the issue: under 0.2 s a day.
-io::LoadedScenario hokiesat_determination(bool with_estimator) {
-  io::LoadedScenario ls = io::load_scenario(std::string(MAGADCS_SOURCE_DIR) + "/examples/hokiesat_determination.yaml");
+assemble::LoadedScenario hokiesat_determination(bool with_estimator) {
+  assemble::LoadedScenario ls = assemble::load_scenario(std::string(MAGADCS_SOURCE_DIR) + "/examples/hokiesat_determination.yaml");
   ls.scenario.duration_s = 86400.0;
   ls.scenario.output_step_s = 60.0;
   ls.scenario.settling = sim::Settling{};
@@ -147,12 +148,12 @@ io::LoadedScenario hokiesat_determination(bool with_estimator) {
   return ls;
 }
 void BM_magadcs_rk4_1s_hokiesat_true_state(benchmark::State& state) {
-  const io::LoadedScenario ls = hokiesat_determination(false);
+  const assemble::LoadedScenario ls = hokiesat_determination(false);
   run_magadcs(state, ls.scenario, *ls.controller);
 }
 BENCHMARK(BM_magadcs_rk4_1s_hokiesat_true_state)->Unit(benchmark::kMillisecond);
 void BM_magadcs_rk4_1s_hokiesat_determination(benchmark::State& state) {
-  const io::LoadedScenario ls = hokiesat_determination(true);
+  const assemble::LoadedScenario ls = hokiesat_determination(true);
   run_magadcs(state, ls.scenario, *ls.controller);
 }
 BENCHMARK(BM_magadcs_rk4_1s_hokiesat_determination)->Unit(benchmark::kMillisecond);

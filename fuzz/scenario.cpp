@@ -2,8 +2,8 @@
 #include <string>
 
 #include "harnesses.hpp"
+#include "magadcs/assemble/assemble.hpp"
 #include "magadcs/error.hpp"
-#include "magadcs/io/scenario.hpp"
 
 namespace magadcs::fuzz {
 
@@ -12,7 +12,7 @@ int scenario(const std::uint8_t* data, std::size_t size) {
   static const std::string source = "fuzz.yaml";
   try {
     // relative paths (field.model, orbit.tle) resolve into a folder that does not exist
-    (void)io::parse_scenario(text, source, "/nonexistent-magadcs-fuzz");
+    (void)assemble::parse_scenario(text, source, "/nonexistent-magadcs-fuzz");
   } catch (const Error& e) {
     require_names_source(e.what(), source);
   }

@@ -71,7 +71,12 @@ add_library(magadcs
   hardware/analysis.cpp
   sim/simulator.cpp
   sim/estimator.cpp
+  sim/rules.cpp
   io/scenario.cpp
+  io/scenario_environment.cpp
+  io/scenario_hardware.cpp
+  io/scenario_laws.cpp
+  assemble/assemble.cpp
   reproduce/thesis.cpp
   io/results.cpp
   io/design_json.cpp

@@ -11,8 +11,9 @@ phase "bootstrap"
 jobs=$(nproc)
 
 echo "== Release build: tests and benchmarks (benchmarks are built, not run: bench/run_field_bench.sh)"
+# -DMAGADCS_WERROR=ON: a warning fails the build (the build is kept free of them)
 cmake -S "$root" -B "$root/build/release" -G Ninja -DCMAKE_BUILD_TYPE=Release -DMAGADCS_BUILD_TESTS=ON \
-      -DMAGADCS_BUILD_BENCH=ON >/dev/null
+      -DMAGADCS_BUILD_BENCH=ON -DMAGADCS_WERROR=ON >/dev/null
 cmake --build "$root/build/release" -j "$jobs"
 phase "Release build"
 ctest --test-dir "$root/build/release" --output-on-failure --no-tests=error -j "$jobs"

@@ -287,11 +287,11 @@ std::function<int()> add_campaign_command(CLI::App& app) {
       if (truth.failure) {
         r = c.run(a->run_index);
       } else {
-        io::ResultsWriter writer(out, truth.loaded.scenario);
+        io::ResultsWriter writer(out, truth.config.scenario);
         sim::Result result;
         r = c.run(a->run_index, &writer, &result);
         if (!r.failure) {
-          writer.finish(truth.loaded.scenario, result, c.nominal().controller->name());
+          writer.finish(truth.config.scenario, result, c.nominal().controller->name());
           std::cerr << "wrote " << out << "/history.csv (" << writer.rows() << " rows) and " << out
                     << "/summary.json\n";
         }

@@ -24,6 +24,7 @@
 #include "magadcs/error.hpp"
 #include "magadcs/io/design_json.hpp"
 #include "magadcs/io/results.hpp"
+#include "magadcs/assemble/assemble.hpp"
 #include "magadcs/io/scenario.hpp"
 
 namespace magadcs::cli {
@@ -42,7 +43,7 @@ void print_matrix(std::ostream& os, const std::string& title, const M& m) {
 
 std::string form_name(control::StateForm f) { return f == control::StateForm::quaternion ? "quaternion" : "euler"; }
 
-void print_design(std::ostream& os, const io::LoadedScenario& ls, const control::Design& d) {
+void print_design(std::ostream& os, const assemble::LoadedScenario& ls, const control::Design& d) {
   const control::DesignSpec& s = ls.design;
   os << "scenario " << ls.scenario.name << ": "
      << (s.kind == control::LawKind::none   ? "no control"
@@ -214,7 +215,7 @@ std::function<int()> add_design_command(CLI::App& app) {
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
   return [a]() -> int {
-    io::LoadedScenario ls = io::load_scenario(a->scenario);
+    assemble::LoadedScenario ls = assemble::load_scenario(a->scenario);
     if (!a->json_out.empty()) check_output_file(a->json_out);  // before the work, not after
     ls.design.floquet.periods = a->periods;
     const control::Design d = control::design(ls.scenario, ls.design);
@@ -251,7 +252,7 @@ std::function<int()> add_floquet_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_flag("--json", a->json, "Print JSON instead of text");
   return [a]() -> int {
-    io::LoadedScenario ls = io::load_scenario(a->scenario);
+    assemble::LoadedScenario ls = assemble::load_scenario(a->scenario);
     ls.design.floquet.periods = a->periods;
     ls.design.floquet.method =
         a->method == "rk4" ? control::FloquetOptions::Method::rk4 : control::FloquetOptions::Method::rkf78;
@@ -320,7 +321,7 @@ std::function<int()> add_optimize_command(CLI::App& app) {
     } else if (a->constraint_orbits < 1) {
       throw Error("--constraint-orbits " + std::to_string(a->constraint_orbits) + ": must be >= 1");
     }
-    io::LoadedScenario ls = io::load_scenario(a->scenario);
+    assemble::LoadedScenario ls = assemble::load_scenario(a->scenario);
     check_output_file(a->out);  // before the work, not after
     const control::DesignSpec& s = ls.design;
     if (s.kind == control::LawKind::pd) {
@@ -410,7 +411,7 @@ std::function<int()> add_tune_command(CLI::App& app) {
   return [a]() -> int {
     if (!std::isfinite(a->max_time_s) || a->max_time_s <= 0.0)
       throw Error("--max-time-s " + fmt(a->max_time_s) + ": must be positive and finite");
-    const io::LoadedScenario ls = io::load_scenario(a->scenario);
+    const assemble::LoadedScenario ls = assemble::load_scenario(a->scenario);
     const control::Requirements req = io::load_requirements(a->requirements);
     check_output_file(a->out);  // before the work, not after
     control::TuneOptions o;
@@ -499,7 +500,7 @@ std::function<int()> add_robustness_command(CLI::App& app) {
     if (!std::isfinite(a->threshold_deg) || a->threshold_deg < 0.0)
       throw Error("--threshold-deg " + fmt(a->threshold_deg) + ": must be >= 0");
     if (a->threads < 1 || a->threads > 256) throw Error("--threads " + std::to_string(a->threads) + ": must be in 1..256");
-    const io::LoadedScenario ls = io::load_scenario(a->scenario);
+    const assemble::LoadedScenario ls = assemble::load_scenario(a->scenario);
     constexpr double kDeg = 3.14159265358979323846 / 180.0;
     control::RobustnessOptions o;
     o.resolution_rad = a->resolution_deg * kDeg;
@@ -514,7 +515,7 @@ std::function<int()> add_robustness_command(CLI::App& app) {
     }
     const control::RobustnessResult r = control::capture_angle(ls.scenario, *ls.controller, o);
     if (a->json) {
-      std::cout << io::robustness_json(ls, o, {a->resolution_deg, a->min_angle_deg, a->max_angle_deg}, r) << "\n";
+      std::cout << io::robustness_json(ls, ls.controller->name(), o, {a->resolution_deg, a->min_angle_deg, a->max_angle_deg}, r) << "\n";
       return 0;
     }
     std::cout << "scenario " << ls.scenario.name << ", controller " << ls.controller->name() << ": converged = pointing error < "

@@ -12,6 +12,7 @@
 
 #include "commands.hpp"
 #include "magadcs/error.hpp"
+#include "magadcs/assemble/assemble.hpp"
 #include "magadcs/io/scenario.hpp"
 #include "magadcs/reproduce/thesis.hpp"
 
@@ -50,9 +51,9 @@ std::function<int()> add_run_command(CLI::App& app) {
   sub->add_option("scenario", a->scenario, "Scenario file (YAML); without one, the HokieSat scenario of sec. 6.1");
   sub->add_option("-o,--output", a->out, "Output folder (report.html, cases.json, histories)")->capture_default_str();
   return [a]() -> int {
-    io::LoadedScenario ls = a->scenario.empty()
-                                ? io::parse_scenario(reproduce::hokiesat_scenario_yaml(), "(built-in hokiesat)")
-                                : io::load_scenario(a->scenario);
+    assemble::LoadedScenario ls = a->scenario.empty()
+                                ? assemble::parse_scenario(reproduce::hokiesat_scenario_yaml(), "(built-in hokiesat)")
+                                : assemble::load_scenario(a->scenario);
     reproduce::check_output_folder(a->out);  // before the work, not after
     std::cerr << "run: " << ls.scenario.name << ": design, Floquet check, LTI, LTV and nonlinear runs...\n";
     const reproduce::CaseRun r = reproduce::run_scenario(ls);

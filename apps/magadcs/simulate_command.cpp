@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "magadcs/design/design.hpp"
 #include "magadcs/io/results.hpp"
+#include "magadcs/assemble/assemble.hpp"
 #include "magadcs/io/scenario.hpp"
 
 namespace magadcs::cli {
@@ -34,7 +35,7 @@ std::function<int()> add_simulate_command(CLI::App& app) {
       "Numbers are in their shortest round-trip form. Exit status 2 when the scenario is invalid;\n"
       "nothing is written then.");
   return [a]() -> int {
-    io::LoadedScenario ls = io::load_scenario(a->scenario);
+    assemble::LoadedScenario ls = assemble::load_scenario(a->scenario);
     io::ResultsWriter out(a->out, ls.scenario);  // checks the folder before the run, not after
     sim::Result r;
     if (a->model == "nonlinear") {

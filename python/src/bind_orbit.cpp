@@ -97,6 +97,9 @@ void put_q(Array& a, std::size_t i, const Eigen::Vector4d& q) {
 
 }  // namespace
 
+// Two-line element sets and SGP4/SDP4, with the TEME rotations (orbit/tle.hpp, orbit/sgp4.hpp).
+void bind_tle_sgp4(py::module_& m);
+
 void bind_orbit(py::module_& m) {
   m.attr("MU_EARTH_M3PS2") = orbit::kMuEarth_m3ps2;
   m.attr("EARTH_EQUATORIAL_RADIUS_M") = orbit::kEarthEquatorialRadius_m;
@@ -194,6 +197,10 @@ void bind_orbit(py::module_& m) {
         },
         py::arg("r_eci_m"), py::arg("v_eci_mps"));
 
+  bind_tle_sgp4(m);
+}
+
+void bind_tle_sgp4(py::module_& m) {
   py::class_<orbit::Tle>(m, "Tle")
       .def_readonly("name", &orbit::Tle::name)
       .def_readonly("catalog_number", &orbit::Tle::catalog_number)

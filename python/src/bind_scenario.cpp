@@ -20,12 +20,13 @@
 #include "magadcs/design/scenario_optimize.hpp"
 #include "magadcs/io/design_json.hpp"
 #include "magadcs/io/results.hpp"
+#include "magadcs/assemble/assemble.hpp"
 #include "magadcs/io/scenario.hpp"
 
 namespace magadcs::python {
 namespace {
 
-using Scenario = std::shared_ptr<io::LoadedScenario>;
+using Scenario = std::shared_ptr<assemble::LoadedScenario>;
 
 constexpr double kRad2Deg = 180.0 / M_PI;
 
@@ -38,9 +39,9 @@ py::dict floquet_extras(const control::FloquetResult& f) {
 }
 
 Scenario from_yaml(const std::string& text, const std::string& source, const std::string& base_dir) {
-  return std::make_shared<io::LoadedScenario>(io::parse_scenario(text, source, base_dir));
+  return std::make_shared<assemble::LoadedScenario>(assemble::parse_scenario(text, source, base_dir));
 }
-Scenario from_file(const std::string& path) { return std::make_shared<io::LoadedScenario>(io::load_scenario(path)); }
+Scenario from_file(const std::string& path) { return std::make_shared<assemble::LoadedScenario>(assemble::load_scenario(path)); }
 
 // The run of `magadcs simulate --model MODEL`: the summary's JSON text, the history's column
 // names (history.csv's header) and its values as a (56, N) array, a row per column.
@@ -173,13 +174,13 @@ std::string robustness(const Scenario& ls, double resolution_deg, double min_ang
     py::gil_scoped_release nogil;
     r = control::capture_angle(ls->scenario, *ls->controller, o);
   }
-  return io::robustness_json(*ls, o, {resolution_deg, min_angle_deg, max_angle_deg}, r);
+  return io::robustness_json(*ls, ls->controller->name(), o, {resolution_deg, min_angle_deg, max_angle_deg}, r);
 }
 
 }  // namespace
 
 void bind_scenario(py::module_& m) {
-  py::class_<io::LoadedScenario, Scenario>(m, "LoadedScenario")
+  py::class_<assemble::LoadedScenario, Scenario>(m, "LoadedScenario")
       .def_static("from_yaml", &from_yaml, py::arg("text"), py::arg("source") = "<string>", py::arg("base_dir") = ".")
       .def_static("from_file", &from_file, py::arg("path"))
       .def_property_readonly("name", [](const Scenario& s) { return s->scenario.name; })
@@ -205,7 +206,7 @@ void bind_scenario(py::module_& m) {
       .def_property_readonly("inertia_kgm2", [](const Scenario& s) { return to_array(s->scenario.spacecraft.inertia.matrix()); })
       .def("copy", [](const Scenario& s) {
         // a scenario of its own (the controller cloned), to change without touching s
-        auto c = std::make_shared<io::LoadedScenario>();
+        auto c = std::make_shared<assemble::LoadedScenario>();
         c->scenario = s->scenario;
         c->controller = s->controller->clone();
         c->design = s->design;

@@ -86,7 +86,7 @@ bool same_result(const RunRecord& a, const RunRecord& b, std::string* why) {
 Campaign::Campaign(std::string scenario_text, std::string source, std::string base_dir,
                    std::optional<std::uint64_t> seed)
     : text_(std::move(scenario_text)), source_(std::move(source)), base_dir_(std::move(base_dir)) {
-  nominal_ = io::parse_scenario(text_, source_, base_dir_);
+  nominal_ = assemble::parse_scenario(text_, source_, base_dir_);
   dispersions_ = io::parse_dispersions(text_, source_);
   seed_ = seed ? *seed : dispersions_.seed;
   if (seed_ >= (std::uint64_t{1} << 53))
@@ -107,7 +107,6 @@ Campaign Campaign::from_file(const std::string& path, std::optional<std::uint64_
 
 io::DispersedScenario Campaign::truth(std::uint64_t index) const {
   io::ParseOptions o;
-  o.design_controller = false;
   o.field_model = nominal_.scenario.field.model;
   return io::disperse(text_, source_, base_dir_, dispersions_, seed_, index, o);
 }
@@ -123,7 +122,7 @@ RunRecord Campaign::run(std::uint64_t index, sim::SampleSink* sink, sim::Result*
       r.failure = *d.failure;
     } else {
       PeakErrorSink peak(sink);
-      sim::Result res = sim::simulate(d.loaded.scenario, *nominal_.controller, &peak);
+      sim::Result res = sim::simulate(d.config.scenario, *nominal_.controller, &peak);
       const sim::Summary& s = res.summary;
       r.figures = {
           s.settling_time_s,           s.detumble_time_s,  s.final_error_rad,      peak.peak_rad,

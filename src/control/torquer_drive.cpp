@@ -29,7 +29,7 @@ constexpr double kSettled = 40.0;
 
 }  // namespace
 
-void validate(const TorquerSpec& s, const MomentLimits& limits, double period_s) {
+void validate(const TorquerSpec& s, const MomentLimits& limits) {
   require(s.time_constant_s.allFinite() && (s.time_constant_s.array() >= 0.0).all(), "time_constant_s",
           "must be >= 0 and finite on every axis (L / R of the coil; 0: a step)");
   require(s.pwm_levels >= 0 && s.pwm_levels <= (1 << 20), "pwm_levels",
@@ -39,11 +39,6 @@ void validate(const TorquerSpec& s, const MomentLimits& limits, double period_s)
               format_number(s.duty, 6));
   require(std::isfinite(s.blanking_s) && s.blanking_s >= 0.0, "blanking_s",
           "must be >= 0 and finite, not " + format_number(s.blanking_s, 6));
-  if (period_s > 0.0)
-    require(s.blanking_s < period_s, "blanking_s",
-            "the blanking window of " + format_number(s.blanking_s, 6) +
-                " s is not shorter than the flight computer's period (controller.sample_period_s) of " +
-                format_number(period_s, 6) + " s: the coils would never be on");
   require(s.resistance_ohm.allFinite() && (s.resistance_ohm.array() >= 0.0).all(), "resistance_ohm",
           "must be >= 0 and finite on every axis");
   require(s.turns_area_m2.allFinite() && (s.turns_area_m2.array() >= 0.0).all(), "turns_area_m2",
@@ -63,7 +58,7 @@ void validate(const TorquerSpec& s, const MomentLimits& limits, double period_s)
 
 TorquerDrive::TorquerDrive(const TorquerSpec& spec, const MomentLimits& limits)
     : spec_(spec), dynamic_((spec.time_constant_s.array() > 0.0).any()) {
-  validate(spec_, limits, 0.0);
+  validate(spec_, limits);
   for (int i = 0; i < 3; ++i)
     max_[i] = limits.max_Am2[i] > 0.0 ? limits.max_Am2[i] : std::numeric_limits<double>::infinity();
 }

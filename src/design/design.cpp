@@ -55,7 +55,16 @@ Design design(const sim::Scenario& sc, const DesignSpec& spec) {
   mo.form = spec.form;
   mo.law = spec.law;
   mo.orbits = spec.orbits;
-  Design d{LinearModel(sc, mo), Mat36::Zero(), Mat36::Zero(), std::nullopt, {}, Mat6::Zero(), {}};
+  Design d{.model = LinearModel(sc, mo),
+           .K = Mat36::Zero(),
+           .K_quaternion = Mat36::Zero(),
+           .care = std::nullopt,
+           .floquet = {},
+           .A_lti = Mat6::Zero(),
+           .lti_eigenvalues = {},
+           .K_table = nullptr,
+           .K_table_quaternion = nullptr,
+           .periodic = nullptr};
   const double to_q = quaternion_gain_factor(spec.form);
   switch (spec.kind) {
     case LawKind::none:

@@ -437,7 +437,7 @@ struct PdState {
   const PdGainProblem* p;
   double sp, sd;
   double best_cost = std::numeric_limits<double>::infinity();
-  Eigen::Matrix3d best_Kp, best_Kd;
+  Eigen::Matrix3d best_Kp{}, best_Kd{};
 };
 
 double nlopt_pd_cost(unsigned n, const double* x, double* grad, void* data) {

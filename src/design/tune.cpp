@@ -27,8 +27,6 @@ double settle_orbits(const Requirements& r, double period_s) {
   return r.settle_orbits ? *r.settle_orbits : r.settle_s ? *r.settle_s / period_s : 0.0;
 }
 
-std::string num(double v) { return format_number(v, 6); }
-
 // The free parameters of the search as a spec.
 DesignSpec spec_of(const DesignSpec& base, const double* x) {
   DesignSpec s = base;
@@ -68,14 +66,14 @@ struct Search {
   int evaluations = 0;
   double effort0 = 1.0;
   // the last point's figures, shared by the objective and the constraints at that point
-  std::vector<double> last_x;
-  std::vector<double> last_v;
+  std::vector<double> last_x{};
+  std::vector<double> last_v{};
   double last_effort = 0.0;
   // best: feasible with least effort, else least violation
   bool best_feasible = false;
   double best_effort = std::numeric_limits<double>::infinity();
   double best_violation = std::numeric_limits<double>::infinity();
-  std::vector<double> best_x;
+  std::vector<double> best_x{};
 
   void evaluate(const double* x, unsigned n) {
     std::vector<double> xv(x, x + n);

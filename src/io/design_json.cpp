@@ -46,7 +46,7 @@ void search_json(json& j, const R& r) {
 
 std::string floquet_json(const control::FloquetResult& f) { return floquet_doc(f).dump(2); }
 
-std::string design_json(const LoadedScenario& ls, const control::Design& d,
+std::string design_json(const ScenarioConfig& ls, const control::Design& d,
                         const std::optional<control::FloquetResult>& over_orbits) {
   const control::DesignSpec& s = ls.design;
   json j;
@@ -101,7 +101,7 @@ std::string design_json(const LoadedScenario& ls, const control::Design& d,
   return j.dump(2);
 }
 
-std::string optimize_json(const LoadedScenario& ls, const control::ScenarioOptimizeOptions& opt,
+std::string optimize_json(const ScenarioConfig& ls, const control::ScenarioOptimizeOptions& opt,
                           const control::ScenarioOptimizeResult& res) {
   json j;
   j["scenario"] = ls.scenario.name;
@@ -134,12 +134,13 @@ std::string optimize_json(const LoadedScenario& ls, const control::ScenarioOptim
   return j.dump(2);
 }
 
-std::string robustness_json(const LoadedScenario& ls, const control::RobustnessOptions& o,
+std::string robustness_json(const ScenarioConfig& ls, const std::string& controller,
+                            const control::RobustnessOptions& o,
                             const RobustnessRequest& given, const control::RobustnessResult& r) {
   const auto deg_or_null = [](double x) { return std::isfinite(x) ? json(x / kDeg) : json(nullptr); };
   json j;
   j["scenario"] = ls.scenario.name;
-  j["controller"] = ls.controller->name();
+  j["controller"] = controller;
   j["duration_s"] = ls.scenario.duration_s;
   j["threshold_deg"] = r.threshold_rad / kDeg;
   j["resolution_deg"] = given.resolution_deg;

@@ -412,12 +412,12 @@ DispersedScenario disperse(const std::string& yaml_text, const std::string& sour
     }
   }
   try {
-    out.loaded = detail::parse_scenario_root(root, source, base_dir, options);
+    out.config = detail::parse_scenario_root(root, source, base_dir, options);
   } catch (const Error& e) {
     out.failure = e.what();
     return out;
   }
-  out.loaded.scenario.seed = stream_seed(out.run_seed, key_hash("seed")) >> 11;  // 53 bits
+  out.config.scenario.seed = stream_seed(out.run_seed, key_hash("seed")) >> 11;  // 53 bits
   return out;
 }
 

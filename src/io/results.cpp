@@ -29,9 +29,6 @@ void put(std::string& o, double v) {
   const auto r = std::to_chars(buf + 1, buf + sizeof buf, v);
   o.append(buf, r.ptr);
 }
-void put3(std::string& o, const Eigen::Vector3d& v, double scale = 1.0) {
-  for (int i = 0; i < 3; ++i) put(o, v[i] * scale);
-}
 
 constexpr std::size_t kBlockBytes = 64 * 1024;
 

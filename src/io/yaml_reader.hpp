@@ -23,8 +23,12 @@ class Reader {
   explicit Reader(std::string source) : source_(std::move(source)) {}
 
   [[noreturn]] void fail(const YAML::Node& n, const std::string& path, const std::string& what) const {
+    throw Error(where(n, path) + ": " + what);
+  }
+  // "FILE:LINE: KEY.PATH" of a node (without the line where the node is not in the file)
+  [[nodiscard]] std::string where(const YAML::Node& n, const std::string& path) const {
     const int line = n.IsDefined() ? n.Mark().line + 1 : 0;
-    throw Error(source_ + (line > 0 ? ":" + std::to_string(line) : "") + ": " + path + ": " + what);
+    return source_ + (line > 0 ? ":" + std::to_string(line) : "") + ": " + path;
   }
 
   // Checks that `n` is a map whose keys are all in `allowed`.
@@ -122,8 +126,8 @@ class Reader {
 // `what` names the kind of file in the message for an empty one.
 YAML::Node parse_yaml(const std::string& text, const std::string& source, const std::string& what);
 
-// parse_scenario on a document parse_yaml has read (a campaign's run edits it in between).
-LoadedScenario parse_scenario_root(const YAML::Node& root, const std::string& source,
+// read_scenario on a document parse_yaml has read (a campaign's run edits it in between).
+ScenarioConfig parse_scenario_root(const YAML::Node& root, const std::string& source,
                                    const std::string& base_dir, const ParseOptions& options);
 // The dispersions section of a scenario document (root["dispersions"]).
 Dispersions parse_dispersions(const YAML::Node& root, const std::string& source);

@@ -364,7 +364,7 @@ CaseRun run_case(const ThesisCase& c, control::Conventions conv, RateReading rea
   return run_common(std::move(run), opt);
 }
 
-CaseRun run_scenario(const io::LoadedScenario& ls, const RunOptions& opt) {
+CaseRun run_scenario(const assemble::LoadedScenario& ls, const RunOptions& opt) {
   io::check_scenario_name(ls.scenario.name);  // it names the case's folder of the report
   CaseRun run;
   run.id = ls.scenario.name;

@@ -18,6 +18,7 @@
 
 #include "magadcs/error.hpp"
 #include "magadcs/orbit/orbital_frame.hpp"
+#include "magadcs/sim/rules.hpp"
 #include "right_hand_side.hpp"
 
 namespace magadcs::sim {
@@ -44,56 +45,14 @@ void require(bool ok, const std::string& what) {
 }
 
 // What validate() adds to the finiteness checks: magnitudes no spacecraft has (they pass as
-// numbers and fail later as "diverged"), an RK4 step that cannot follow the orbit, and more work
-// than simulator.hpp's bounds allow.
-void check_magnitudes_and_work(const Scenario& sc) {
+// numbers and fail later as "diverged"). The rules between keys (the work a run asks for, an RK4
+// step against the orbit, the field model's range) are sim/rules.hpp's.
+void check_magnitudes(const Scenario& sc) {
   const double I_max = sc.spacecraft.inertia.matrix().cwiseAbs().maxCoeff();
   require(I_max >= 1e-9 && I_max <= 1e12,
           "inertia " + format_number(I_max, 6) +
               " kg m^2 is outside 1e-9..1e12 kg m^2, the range of any spacecraft "
               "(check the unit: kg m^2)");
-  // the orbit inside the field model's range, in space and time (else the run stops part-way
-  // with the model's error and no word of the orbit or the duration)
-  const orbit::Elements el = orbit::to_elements(sc.orbit0, sc.mu);
-  if (sc.field.model && !sc.field.dipole && !sc.field.uniform_eci_T && !sc.field.options.extrapolate) {
-    const field::FieldModel& m = *sc.field.model;
-    const double r_apogee = el.a_m * (1.0 + el.e);
-    require(r_apogee <= m.max_radius_m(),
-            "the orbit's apogee radius " + format_number(r_apogee / 1e3, 6) +
-                " km (a = " + format_number(el.a_m / 1e3, 6) + " km, e = " + format_number(el.e, 6) +
-                ") is beyond the range " + format_number(m.max_radius_m() / 1e3, 6) + " km of field model " +
-                m.name() + ": lower the eccentricity or the semi-major axis, or let the field extrapolate");
-    const double end_year = sc.epoch.plus_seconds(sc.duration_s).decimal_year();
-    require(m.covers_year(end_year), "the run ends in " + format_fixed(end_year, 4) + ", outside the span " +
-                                         format_fixed(m.valid_from_year(), 4) + " to " +
-                                         format_fixed(m.valid_to_year(), 4) + " of field model " + m.name() +
-                                         ": shorten the duration, or let the field extrapolate");
-  }
-  const double T = orbit::period_s(sc.orbit0, sc.mu);
-  const auto steps = [](double n) { return format_number(std::ceil(n), 6); };
-  const double samples = sc.duration_s / sc.output_step_s;
-  require(samples <= kMaxHistorySamples,
-          "duration " + format_number(sc.duration_s, 6) + " s at output step " +
-              format_number(sc.output_step_s, 6) + " s asks for " + steps(samples) +
-              " history samples, more than the limit of 1e7: lengthen the output step");
-  if (sc.integrator.method == Integrator::rk4) {
-    require(sc.integrator.step_s <= T / kMinRk4StepsPerOrbit,
-            "RK4 step " + format_number(sc.integrator.step_s, 6) + " s is too long for the orbit (period " +
-                format_number(T, 6) + " s): at most period / 50 = " +
-                format_number(T / kMinRk4StepsPerOrbit, 6) + " s; 1 s is usual");
-    require(sc.duration_s / sc.integrator.step_s <= kMaxIntegratorSteps,
-            "duration " + format_number(sc.duration_s, 6) + " s at RK4 step " +
-                format_number(sc.integrator.step_s, 6) + " s asks for " +
-                steps(sc.duration_s / sc.integrator.step_s) +
-                " steps, more than the limit of 1e9: lengthen the step or shorten the run");
-  } else {
-    // the adaptive steps are at most max_step_s, and in practice below T / 10 for the orbit
-    const double h = std::min(sc.integrator.max_step_s, T / 10.0);
-    require(sc.duration_s / h <= kMaxIntegratorSteps,
-            "duration " + format_number(sc.duration_s, 6) + " s asks for at least " +
-                steps(sc.duration_s / h) + " steps of at most " + format_number(h, 6) +
-                " s (max step, or period / 10), more than the limit of 1e9: shorten the run");
-  }
 }
 
 void validate(const Scenario& sc) {
@@ -115,8 +74,6 @@ void validate(const Scenario& sc) {
   (void)sc.q_bo0.normalized();  // throws for a zero or non-finite quaternion
   require(sc.mu > 0.0 && std::isfinite(sc.mu), "gravitational parameter must be positive");
   orbit::validate(sc.orbit0);
-  require(!(sc.orbit_propagation == OrbitPropagation::kepler && sc.j2),
-          "orbit propagation kepler is two-body motion and cannot include J2 (use numerical)");
   if (sc.orbit_propagation == OrbitPropagation::sgp4) {
     require(sc.tle.has_value(), "orbit propagation sgp4 needs a two-line element set");
     require(!sc.j2, "orbit propagation sgp4 includes J2 itself (orbit.j2 must be false)");
@@ -126,77 +83,26 @@ void validate(const Scenario& sc) {
   // a bound orbit whose perigee clears the Earth (e < 1, a (1 - e) above the equatorial radius)
   orbit::validate(orbit::to_elements(sc.orbit0, sc.mu));
   const Environment& env = sc.environment;
-  if (env.atmosphere != AtmosphereModel::none || env.srp) {
-    require(!sc.spacecraft.plates.empty(),
-            std::string(env.srp ? "solar radiation pressure" : "drag") + " needs the spacecraft's surface (plates)");
-    env::validate_plates(sc.spacecraft.plates);
-  }
+  if (!sc.spacecraft.plates.empty()) env::validate_plates(sc.spacecraft.plates);
   require(std::isfinite(env.sun_step_s) && env.sun_step_s > 0.0 && env.sun_step_s <= 86400.0,
           "the Sun's track step must be in (0, 86400] s");
   require(std::isfinite(env.hp_cos_exponent) && env.hp_cos_exponent >= 1.0 && env.hp_cos_exponent <= 12.0,
           "the Harris-Priester cosine exponent must be in [1, 12] (2 low inclination, 6 polar)");
-  check_magnitudes_and_work(sc);
+  check_magnitudes(sc);
 }
 
-// The flight hardware against the law's period (0 for a continuous law): what is not ideal
-// needs a sampled law, and its windows must fit the period.
-void validate_hardware(const Scenario& sc, double period) {
+// Each part of the flight hardware on its own (its ranges); the rules between the parts and the
+// flight computer's period are sim/rules.hpp's.
+void validate_parts(const Scenario& sc) {
   const Hardware& hw = sc.hardware;
-  if (hw.magnetometer) {
-    control::validate(*hw.magnetometer);
-    require(period > 0.0 || hw.magnetometer->ideal(),
-            "a magnetometer that is not ideal is read by a sampled flight computer: give the controller a "
-            "sample period (controller.sample_period_s)");
-    require(period == 0.0 || hw.magnetometer->sample_period_s <= period * (1.0 + 1e-12),
-            "magnetometer.sample_period_s " + format_number(hw.magnetometer->sample_period_s, 6) +
-                " s is longer than the flight computer's period " + format_number(period, 6) +
-                " s: the magnetometer could not give a new reading every cycle");
-  }
-  if (hw.torquers) {
-    control::validate(*hw.torquers, sc.spacecraft.limits, period);
-    require(period > 0.0 || hw.torquers->ideal(),
-            "torquers with a time constant, PWM steps, blanking or a duty below 1 are driven by a sampled flight "
-            "computer: give the controller a sample period (controller.sample_period_s)");
-  }
-  if (hw.flight_field) {
+  if (hw.magnetometer) control::validate(*hw.magnetometer);
+  if (hw.torquers) control::validate(*hw.torquers, sc.spacecraft.limits);
+  if (hw.flight_field)
     require(hw.flight_field->model != nullptr, "the flight software's field model (hardware.flight_field) is empty");
-    const field::FieldModel& fm = *hw.flight_field->model;
-    const double y0 = sc.epoch.decimal_year(), y1 = sc.epoch.plus_seconds(sc.duration_s).decimal_year();
-    require(hw.flight_field->frozen_year ? fm.covers_year(*hw.flight_field->frozen_year)
-                                         : fm.covers_year(y0) && fm.covers_year(y1),
-            "the flight software's field model " + fm.name() + " (hardware.flight_field) covers " +
-                format_fixed(fm.valid_from_year(), 4) + " to " + format_fixed(fm.valid_to_year(), 4) +
-                ", not the run's " + format_fixed(y0, 4) + " to " + format_fixed(y1, 4) + ": freeze it at a year (year)");
-    require(period > 0.0,
-            "the flight software's field model is evaluated by a sampled flight computer: give the controller a "
-            "sample period (controller.sample_period_s)");
-  }
-  const bool sensors = hw.gyro || hw.sun_sensors || hw.camera;
-  require(!sensors || hw.estimator,
-          std::string("hardware.") + (hw.gyro ? "gyro" : hw.sun_sensors ? "sun_sensors" : "camera") +
-              " is read by the attitude filter: give hardware.estimator (without one the law is given the true "
-              "attitude and rate)");
-  if (hw.estimator) {
-    validate(*hw.estimator);
-    require(period > 0.0,
-            "the attitude filter (hardware.estimator) runs on a sampled flight computer: give the controller a "
-            "sample period (controller.sample_period_s)");
-    if (hw.gyro) {
-      control::validate(*hw.gyro);
-      require(std::abs(hw.gyro->sample_period_s - period) <= 1e-9 * period,
-              "gyro.sample_period_s " + format_number(hw.gyro->sample_period_s, 6) +
-                  " s differs from the flight computer's period " + format_number(period, 6) +
-                  " s: the filter reads the gyro once a cycle");
-    }
-    if (hw.sun_sensors) control::validate(*hw.sun_sensors);
-    if (hw.camera) control::validate(*hw.camera);
-  }
-  if (period > 0.0 && sc.integrator.method == Integrator::rk4)
-    require(period >= sc.integrator.step_s * (1.0 - 1e-12),
-            "the controller's sample period " + format_number(period, 6) + " s is shorter than the RK4 step " +
-                format_number(sc.integrator.step_s, 6) +
-                " s: every sample ends a step, so the step would silently be the period; set integrator.step_s to "
-                "at most the period");
+  if (hw.estimator) validate(*hw.estimator);
+  if (hw.gyro) control::validate(*hw.gyro);
+  if (hw.sun_sensors) control::validate(*hw.sun_sensors);
+  if (hw.camera) control::validate(*hw.camera);
 }
 
 // The flight computer's cycle of a sampled law (control/torquer_drive.hpp): in each period
@@ -278,11 +184,8 @@ Result run(const Scenario& sc, const control::Controller& controller, SampleSink
   ctrl->reset();
   const double period = ctrl->sample_period_s();
   require(std::isfinite(period) && period >= 0.0, "controller sample period must be >= 0");
-  require(period == 0.0 || sc.duration_s / period <= kMaxIntegratorSteps,
-          "duration " + format_number(sc.duration_s, 6) + " s at controller sample period " +
-              format_number(period, 6) + " s asks for " +
-              format_number(std::ceil(sc.duration_s / period), 6) +
-              " samples, more than the limit of 1e9: lengthen the sample period");
+  validate_parts(sc);
+  check_rules(sc, period);
   const double theta0 = sc.field.theta_g0_rad ? *sc.field.theta_g0_rad : sc.epoch.gmst_rad();
   RightHandSide plant(sc, *ctrl, theta0, sc.epoch.decimal_year());
 
@@ -318,7 +221,6 @@ Result run(const Scenario& sc, const control::Controller& controller, SampleSink
   sum.initial_kinetic_energy_J = kinetic(x);
 
   double t = 0.0;
-  validate_hardware(sc, period);
   // the flight loop of a sampled law: its cycle, the torquers' drive (ideal when not given:
   // the command within the limits, held to the next sample) and the magnetometer
   const control::TorquerSpec torquers = sc.hardware.torquers.value_or(control::TorquerSpec{});
@@ -596,6 +498,8 @@ StateVector state_derivative(const Scenario& scenario, const control::Controller
   validate(sc);
   std::unique_ptr<control::Controller> ctrl = controller.clone();
   ctrl->reset();
+  validate_parts(sc);
+  check_rules(sc, ctrl->sample_period_s());
   const double theta0 = sc.field.theta_g0_rad ? *sc.field.theta_g0_rad : sc.epoch.gmst_rad();
   RightHandSide f(sc, *ctrl, theta0, sc.epoch.decimal_year());
   if (!f.continuous()) f.sample(t_s, x);  // the law's command as an ideal flight loop applies it

@@ -84,7 +84,10 @@ def run(*args, want=0):
 
 def rows(folder):
     """Every run's values as the database holds them: {idx: (figures..., dispersed...)}."""
-    db = sqlite3.connect(os.path.join(folder, "campaign.sqlite"))
+    db = sqlite3.connect(os.path.join(folder, "campaign.sqlite"), isolation_level=None)
+    # one read transaction: the runs and their dispersed values of the same commit (a campaign
+    # may be writing beside this read)
+    db.execute("BEGIN")
     cols = [r[1] for r in db.execute("PRAGMA table_info(runs)") if r[1] != "wall_time_s"]
     out = {}
     for r in db.execute("SELECT %s FROM runs ORDER BY idx" % ", ".join(cols)):
@@ -92,6 +95,7 @@ def rows(folder):
     for run_, name, value in db.execute("SELECT run, name, value FROM dispersed ORDER BY run, ord"):
         out[run_].append((name, value))
     n_disp = db.execute("SELECT COUNT(*) FROM dispersed").fetchone()[0]
+    db.execute("COMMIT")
     db.close()
     return out, n_disp
 

@@ -252,7 +252,7 @@ std::vector<KeyCase> state_cases() {
 // state round a few times near 1e-15), and differs from the nominal by more than 1e-6 relative
 // (every spread here is above 1e-4 relative), so a value not applied fails.
 void check_cases(const std::string& base, const std::vector<KeyCase>& cases) {
-  const sim::Scenario nominal = io::parse_scenario(base, "base.yaml", ".", {false, {}, 0.0}).scenario;
+  const sim::Scenario nominal = io::read_scenario(base, "base.yaml", ".").scenario;
   for (const KeyCase& k : cases) {
     SCOPED_TRACE(k.key);
     const std::string text = with_dispersion(base, k.key, k.spec);
@@ -263,7 +263,7 @@ void check_cases(const std::string& base, const std::vector<KeyCase>& cases) {
       for (int j = 0; j < k.n; ++j) {
         const std::string name = k.n > 1 ? k.key + "[" + std::to_string(j) + "]" : k.key;
         const double want = applied(d, name);
-        const double got = k.get(d.loaded.scenario, j);
+        const double got = k.get(d.config.scenario, j);
         EXPECT_NEAR(got, want, 1e-9 * std::abs(want) + 1e-15) << name << " run " << run;
         EXPECT_GT(std::abs(got - k.get(nominal, j)), 1e-6 * std::abs(want))
             << name << ": the run's value is the nominal's";
@@ -322,7 +322,7 @@ TEST(CampaignDispersions, EpochAttitudeAndInertiaForms) {
   for (std::uint64_t run = 0; run < 5; ++run) {
     const io::DispersedScenario d = c.truth(run);
     ASSERT_FALSE(d.failure) << *d.failure;
-    const sim::Scenario& sc = d.loaded.scenario;
+    const sim::Scenario& sc = d.config.scenario;
     // the epoch: exactly the nominal's plus the offset (the same plus_seconds)
     EXPECT_EQ(sc.epoch, nom.epoch.plus_seconds(applied(d, "epoch.offset_s")));
     // the attitude: the applied quaternion, 5 deg from the nominal (to 1e-12 rad: the product
@@ -341,15 +341,15 @@ TEST(CampaignDispersions, EpochAttitudeAndInertiaForms) {
       }
     EXPECT_GT((J - nom.spacecraft.inertia.matrix()).cwiseAbs().maxCoeff(), 1e-6);
     // the sensor seed: derived from the run, different between runs
-    EXPECT_EQ(sc.seed, c.truth(run).loaded.scenario.seed);
-    EXPECT_NE(sc.seed, c.truth(run + 1).loaded.scenario.seed);
+    EXPECT_EQ(sc.seed, c.truth(run).config.scenario.seed);
+    EXPECT_NE(sc.seed, c.truth(run + 1).config.scenario.seed);
   }
 }
 
 // Each message: the file, the line of the key in the dispersions section, the key, the cause.
 void expect_error(const std::string& text, const std::string& want) {
   try {
-    (void)io::parse_scenario(text, "bad.yaml");
+    (void)assemble::parse_scenario(text, "bad.yaml");
     ADD_FAILURE() << "no error; wanted " << want;
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find(want), std::string::npos) << e.what();

@@ -12,6 +12,7 @@
 #include "magadcs/field/model.hpp"
 #include "magadcs/field/loaders.hpp"
 #include "magadcs/io/results.hpp"
+#include "magadcs/assemble/assemble.hpp"
 #include "magadcs/io/scenario.hpp"
 #include "magadcs/reproduce/thesis.hpp"
 #include "magadcs/sim/simulator.hpp"
@@ -44,8 +45,8 @@ int main(int argc, char** argv) try {
   const magadcs::field::MagneticElements B = wmm.geodetic(year, {lat, lon, alt_m});
   std::cout << shortest(B.X_T * 1e9) << " " << shortest(B.Y_T * 1e9) << " " << shortest(B.Z_T * 1e9) << "\n";
 
-  magadcs::io::LoadedScenario ls =
-      magadcs::io::parse_scenario(magadcs::reproduce::hokiesat_scenario_yaml(), "built-in hokiesat");
+  magadcs::assemble::LoadedScenario ls =
+      magadcs::assemble::parse_scenario(magadcs::reproduce::hokiesat_scenario_yaml(), "built-in hokiesat");
   ls.scenario.duration_s = 600.0;
   const magadcs::sim::Result r = magadcs::sim::simulate(ls.scenario, *ls.controller);
   std::cout << magadcs::io::summary_json(ls.scenario, r, ls.controller->name()) << "\n";

@@ -91,7 +91,7 @@ TEST(Gyro, TheBiasWalksAndTheSeedFixesIt) {
     finals.push_back(w.bias_radps()[0]);
   }
   double var = 0.0;
-  for (double x : finals) var += x * x / finals.size();
+  for (double x : finals) var += x * x / static_cast<double>(finals.size());
   // the sample variance of 4000 normals: relative sigma sqrt(2/4000) = 2.2 %; bound 4 of those
   EXPECT_NEAR(var / 1e-6, 1.0, 0.09);
 }

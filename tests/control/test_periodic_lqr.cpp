@@ -78,7 +78,9 @@ TEST(PeriodicLqr, EveryThesisCaseIsFloquetStable) {
     const Design k = design(sc, constant);
     std::cout << "[ measured ] " << c.id << ": radius constant " << k.floquet.spectral_radius << ", periodic "
               << p.floquet.spectral_radius << " (solver " << p.periodic->spectral_radius << ")\n";
-    if (c.id == "6.5.2-I618-Q1") EXPECT_GT(k.floquet.spectral_radius, 10.0);
+    if (c.id == "6.5.2-I618-Q1") {
+      EXPECT_GT(k.floquet.spectral_radius, 10.0);
+    }
     ++n;
   }
   EXPECT_GE(n, 7);

@@ -180,10 +180,10 @@ TEST(CampaignStats, AgreesWithNumpyAndScipyOnTheSameNumbers) {
       EXPECT_GE(p.coverage, c.confidence - 1e-15) << "p" << kPercentiles[k];
       // the bounds are the order statistics the ranks name (for few runs the estimate itself
       // may lie outside: the 99th percentile of 2 runs is bounded by the larger from below)
-      if (p.lower_rank) EXPECT_EQ(p.lower, sorted[*p.lower_rank - 1]);
-      if (p.upper_rank) EXPECT_EQ(p.upper, sorted[*p.upper_rank - 1]);
-      if (!p.lower_rank) EXPECT_EQ(p.lower, -std::numeric_limits<double>::infinity());
-      if (!p.upper_rank) EXPECT_EQ(p.upper, std::numeric_limits<double>::infinity());
+      if (p.lower_rank) { EXPECT_EQ(p.lower, sorted[*p.lower_rank - 1]); }
+      if (p.upper_rank) { EXPECT_EQ(p.upper, sorted[*p.upper_rank - 1]); }
+      if (!p.lower_rank) { EXPECT_EQ(p.lower, -std::numeric_limits<double>::infinity()); }
+      if (!p.upper_rank) { EXPECT_EQ(p.upper, std::numeric_limits<double>::infinity()); }
     }
     const std::vector<double> edges = r["edges"].get<std::vector<double>>();
     ASSERT_EQ(s.histogram.edges.size(), edges.size()) << "bins";

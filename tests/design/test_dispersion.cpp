@@ -79,8 +79,9 @@ TEST(Dispersion, EachDistributionPassesKolmogorovSmirnovAgainstScipy) {
     const double p = ks_p_value(x, c.scipy);
     std::printf("KS against scipy.stats.%s: p = %.3g\n", c.scipy.c_str(), p);
     EXPECT_GT(p, 1e-3) << c.scipy;
-    if (c.d.kind == K::truncated_normal)
+    if (c.d.kind == K::truncated_normal) {
       for (double v : x) ASSERT_TRUE(v >= c.d.lo && v <= c.d.hi) << v;
+    }
   }
   // and the test can fail: a normal of the wrong spread is refused
   EXPECT_LT(ks_p_value(draws({K::normal, 2.5, 0.3}, 99), "norm(loc=2.5, scale=0.33)"), 1e-3);

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "magadcs/error.hpp"
+#include "magadcs/assemble/assemble.hpp"
 #include "magadcs/io/scenario.hpp"
 #include "support.hpp"
 
@@ -17,7 +18,7 @@ inline void expect_scenario_error(const std::string& text, int line, const std::
                                   const std::string& cause,
                                   const std::source_location where = std::source_location::current()) {
   const std::string at = "s.yaml:" + std::to_string(line) + ": " + key;
-  (void)expect_error([&] { (void)io::parse_scenario(text, "s.yaml"); }, {at, cause}, where);
+  (void)expect_error([&] { (void)assemble::parse_scenario(text, "s.yaml"); }, {at, cause}, where);
 }
 
 }  // namespace magadcs::test

@@ -11,12 +11,16 @@
 #include "io/scenario_error.hpp"
 #include "magadcs/error.hpp"
 #include "magadcs/io/results.hpp"
+#include "magadcs/assemble/assemble.hpp"
 #include "magadcs/io/scenario.hpp"
 #include "magadcs/sim/simulator.hpp"
 #include "support.hpp"
 
 namespace magadcs::io {
 namespace {
+using assemble::LoadedScenario;
+using assemble::load_scenario;
+using assemble::parse_scenario;
 
 const std::string kGood = R"(name: t
 epoch: 1999-07-27T02:51:34.6

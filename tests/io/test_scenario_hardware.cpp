@@ -8,11 +8,15 @@
 #include "magadcs/control/bdot.hpp"
 #include "magadcs/control/modes.hpp"
 #include "magadcs/design/detumble.hpp"
+#include "magadcs/assemble/assemble.hpp"
 #include "magadcs/io/scenario.hpp"
 #include "support.hpp"
 
 namespace magadcs::io {
 namespace {
+using assemble::LoadedScenario;
+using assemble::load_scenario;
+using assemble::parse_scenario;
 
 constexpr double kDeg = M_PI / 180.0;
 

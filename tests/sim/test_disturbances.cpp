@@ -13,6 +13,7 @@
 #include "magadcs/env/surface.hpp"
 #include "magadcs/error.hpp"
 #include "magadcs/field/loaders.hpp"
+#include "magadcs/assemble/assemble.hpp"
 #include "magadcs/io/scenario.hpp"
 #include "magadcs/orbit/earth_rotation.hpp"
 #include "magadcs/orbit/elements.hpp"
@@ -162,7 +163,7 @@ TEST(Disturbances, BelowTheAtmosphereFloorIsAnError) {
   // drag with no surface
   Scenario bare = drag_scenario(0.0);
   bare.spacecraft.plates.clear();
-  test::expect_error([&] { (void)simulate(bare, control::NoControl()); }, "needs the spacecraft's surface");
+  test::expect_error([&] { (void)simulate(bare, control::NoControl()); }, "act on the spacecraft's surface: give spacecraft.surface");
 }
 
 const std::string kDisturbed = R"(name: t
@@ -192,7 +193,7 @@ std::string edited(const std::string& from, const std::string& to) {
 using test::expect_scenario_error;
 
 TEST(Disturbances, ScenarioKeys) {
-  const io::LoadedScenario ls = io::parse_scenario(kDisturbed, "s.yaml");
+  const assemble::LoadedScenario ls = assemble::parse_scenario(kDisturbed, "s.yaml");
   const Scenario& sc = ls.scenario;
   ASSERT_EQ(sc.spacecraft.plates.size(), 6u);
   EXPECT_EQ(sc.environment.atmosphere, AtmosphereModel::harris_priester);
@@ -218,7 +219,7 @@ TEST(Disturbances, BadSurfaceAndEnvironmentKeys) {
   const std::string plate = "  surface:\n    - {area_m2: 0.01, normal: [1, 0, 0], cp_m: [0, 0, 0.01]}\n";
   const std::string box = "  surface:\n    box: {size_m: [0.1, 0.1, 0.3], com_offset_m: [0, 0, 0.02], cd: 2.2, specular: 0.1, diffuse: 0.3}\n";
   const auto with_plate = [&](const std::string& p) { return edited(box, p); };
-  EXPECT_NO_THROW((void)io::parse_scenario(with_plate(plate), "s.yaml"));
+  EXPECT_NO_THROW((void)assemble::parse_scenario(with_plate(plate), "s.yaml"));
   expect_scenario_error(with_plate("  surface:\n    - {area_m2: 0, normal: [1, 0, 0], cp_m: [0, 0, 0]}\n"), 6,
                "spacecraft.surface[0].area_m2", "must be positive");
   expect_scenario_error(with_plate("  surface:\n    - {area_m2: 0.01, normal: [1, 1, 0], cp_m: [0, 0, 0]}\n"), 6,

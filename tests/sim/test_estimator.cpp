@@ -10,6 +10,7 @@
 #include <string>
 
 #include "../support.hpp"
+#include "magadcs/assemble/assemble.hpp"
 #include "magadcs/io/scenario.hpp"
 #include "magadcs/random.hpp"
 #include "magadcs/sim/simulator.hpp"
@@ -50,7 +51,7 @@ const char* kIdealSuite =
     "                {normal: [0, 0, 1]}, {normal: [0, 0, -1]}]\n";
 
 sim::Result run_text(const std::string& text) {
-  io::LoadedScenario ls = io::parse_scenario(text, "test.yaml");
+  assemble::LoadedScenario ls = assemble::parse_scenario(text, "test.yaml");
   return sim::simulate(ls.scenario, *ls.controller);
 }
 
@@ -94,7 +95,7 @@ TEST(EstimatorLoop, IdealSensorsMatchTheTrueStateRun) {
 // initial condition (eq. 6.1) converges; against the same law on the true state (the example's
 // hardware removed), its pointing error is reported.
 TEST(EstimatorLoop, HokieSatExampleConvergesOnItsEstimate) {
-  io::LoadedScenario ls = io::load_scenario(test::source_path("examples/hokiesat_determination.yaml"));
+  assemble::LoadedScenario ls = assemble::load_scenario(test::source_path("examples/hokiesat_determination.yaml"));
   const sim::Result est = sim::simulate(ls.scenario, *ls.controller);
   sim::Scenario truth_sc = ls.scenario;
   truth_sc.hardware = sim::Hardware{};
@@ -251,7 +252,7 @@ TEST(EstimatorLoop, GyroLessFilterConverges) {
 // Bad input: each a clear error naming the key.
 TEST(EstimatorLoop, BadInputIsRefusedWithTheKey) {
   const auto refused = [&](const std::string& hw, std::initializer_list<std::string_view> parts) {
-    test::expect_error([&] { (void)io::parse_scenario(hokiesat(1, hw), "bad.yaml"); }, parts);
+    test::expect_error([&] { (void)assemble::parse_scenario(hokiesat(1, hw), "bad.yaml"); }, parts);
   };
   refused("hardware:\n  camera: {fov_deg: 0}\n  estimator: {}\n", {"bad.yaml:", "hardware.camera.fov_deg", "(0, 180]"});
   refused("hardware:\n  gyro: {arw_deg_per_rth: -1}\n  estimator: {}\n", {"hardware.gyro.arw_deg_per_rth", ">= 0"});
@@ -275,10 +276,10 @@ TEST(EstimatorLoop, BadInputIsRefusedWithTheKey) {
   refused("hardware:\n  estimator: {initial_error_deg: [1, 2]}\n", {"hardware.estimator.initial_error_deg"});
   // the filter needs a sampled law
   const std::string continuous = test::replace_first(hokiesat(1, "hardware:\n  estimator: {}\n"), ", sample_period_s: 1", "");
-  test::expect_error([&] { (void)io::parse_scenario(continuous, "bad.yaml"); },
+  test::expect_error([&] { (void)assemble::parse_scenario(continuous, "bad.yaml"); },
                      {"hardware.estimator", "sampled flight computer"});
   // and the library refuses the same without the file
-  io::LoadedScenario ls = io::parse_scenario(hokiesat(1, "hardware:\n  estimator: {}\n"), "ok.yaml");
+  assemble::LoadedScenario ls = assemble::parse_scenario(hokiesat(1, "hardware:\n  estimator: {}\n"), "ok.yaml");
   ls.scenario.hardware.estimator->attitude_sigma0_rad = -1.0;
   test::expect_error([&] { (void)sim::simulate(ls.scenario, *ls.controller); },
                      {"hardware.estimator.attitude_sigma0_deg", "positive definite"});

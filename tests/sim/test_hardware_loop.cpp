@@ -483,14 +483,14 @@ TEST(HardwareLoop, BadHardwareIsRefused) {
   }
   {
     Scenario s = sc;  // a controller faster than the RK4 step
-    test::expect_error([&] { simulate(s, pd(0.5)); }, {"sample period 0.5 s is shorter than the RK4 step 1 s"});
+    test::expect_error([&] { simulate(s, pd(0.5)); }, {"sample period 0.5 s is shorter than the RK4 step (integrator.step_s) 1 s"});
   }
   {
     Scenario s = sc;  // noise needs a sampled flight computer
     control::MagnetometerSpec m;
     m.noise_density_T_rtHz = 1e-9;
     s.hardware.magnetometer = m;
-    test::expect_error([&] { simulate(s, pd(0.0)); }, {"magnetometer that is not ideal", "sample period"});
+    test::expect_error([&] { simulate(s, pd(0.0)); }, {"magnetometer that is not ideal", "controller.sample_period_s"});
   }
   {
     Scenario s = sc;  // PWM needs full scale
@@ -580,7 +580,7 @@ TEST(HardwareLoop, FlightFieldModel) {
   const Result bd0 = simulate(sc, control::BdotController(b)), bd1 = simulate(old, control::BdotController(b));
   EXPECT_EQ(bd0.history.back().q_bi.coeffs(), bd1.history.back().q_bi.coeffs());
   Scenario cont = with;
-  test::expect_error([&] { simulate(cont, pd(0.0)); }, {"flight software's field model", "sample period"});
+  test::expect_error([&] { simulate(cont, pd(0.0)); }, {"flight software's field model", "controller.sample_period_s"});
   std::cout << "[ measured ] flight field: the truth's model in its place: " << worst << "; degree 1 of 1965: " << d << "\n";
 }
 

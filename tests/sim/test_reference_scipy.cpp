@@ -6,6 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "magadcs/assemble/assemble.hpp"
 #include "magadcs/io/scenario.hpp"
 #include "magadcs/sim/simulator.hpp"
 #include "support.hpp"
@@ -20,7 +21,7 @@ namespace {
 void compare_with_scipy(const std::string& example) {
   ASSERT_EQ(std::system("/usr/bin/python3 -c 'import scipy' 2>/dev/null"), 0)
       << "python3-scipy is missing: tools/bootstrap.sh installs it";
-  io::LoadedScenario ls = io::load_scenario(test::source_path("examples/thesis/" + example));
+  assemble::LoadedScenario ls = assemble::load_scenario(test::source_path("examples/thesis/" + example));
   Scenario& sc = ls.scenario;
   sc.integrator.method = Integrator::rkf78;
   sc.integrator.rtol = 1e-13;

@@ -288,13 +288,13 @@ TEST(Simulator, MagnitudesAndWorkAreBounded) {
   sc = base_scenario();
   sc.integrator.method = Integrator::rk4;
   sc.integrator.step_s = 1000.0;
-  refused(sc, "RK4 step 1000 s is too long for the orbit (period 5536", none);
+  refused(sc, "an RK4 step of 1000 s cannot follow the orbit (period 5536", none);
   sc.integrator.step_s = 1e-7;
   refused(sc, "asks for 5.4e+10 steps, more than the limit of 1e9", none);
   sc = base_scenario();
   sc.duration_s = 1e9;
   sc.output_step_s = 1e-6;
-  refused(sc, "asks for 1e+15 history samples, more than the limit of 1e7: lengthen the output step", none);
+  refused(sc, "asks for 1e+15 history samples, more than the limit of 1e7: lengthen output_step_s", none);
   sc = base_scenario();
   sc.duration_s = 1e12;
   sc.output_step_s = 1e6;
@@ -302,14 +302,14 @@ TEST(Simulator, MagnitudesAndWorkAreBounded) {
   sc = base_scenario();
   const control::PdController sampled(Eigen::Matrix3d::Identity() * 1e-4, Eigen::Matrix3d::Identity() * 5e-3,
                                       control::MomentLaw::mapping, 1e-300);
-  refused(sc, "controller sample period 1e-300 s asks for 5.4e+303 samples, more than the limit of 1e9",
+  refused(sc, "at a sample period of 1e-300 s asks for 5.4e+303 controller samples (each ends an integrator step), more than the limit of 1e9",
           sampled);
   // a field model's range: the apogee of an orbit of e = 0.99, and a run past the model's span
   sc = base_scenario();
   sc.field.dipole.reset();
   sc.field.model = std::make_shared<field::FieldModel>(field::builtin_model("thesis-b1"));
   sc.orbit0 = orbit::to_state({700000e3, 0.99, 51.6 * kDeg, 0.0, 0.0, 0.0});
-  refused(sc, "the orbit's apogee radius 1.393e+06 km (a = 700000 km, e = 0.99) is beyond the range", none);
+  refused(sc, "the apogee radius 1.393e+06 km (a 700000 km, e 0.99, perigee altitude 621.863 km) is beyond the range", none);
   sc.orbit0 = base_scenario().orbit0;
   sc.duration_s = 10 * 365.25 * 86400;
   sc.output_step_s = 3600;

@@ -10,6 +10,7 @@
 
 #include "magadcs/error.hpp"
 #include "magadcs/field/loaders.hpp"
+#include "magadcs/assemble/assemble.hpp"
 #include "magadcs/io/scenario.hpp"
 #include "magadcs/orbit/sgp4.hpp"
 #include "magadcs/orbit/teme.hpp"
@@ -131,11 +132,11 @@ std::string tle_edited(const std::string& from, const std::string& to) {
 // The message of the error the scenario text gives (every one names the file, s.yaml:LINE:); the
 // callers check the key and cause.
 std::string error_of(const std::string& text) {
-  return test::expect_error([&] { (void)io::parse_scenario(text, "s.yaml"); }, "s.yaml:");
+  return test::expect_error([&] { (void)assemble::parse_scenario(text, "s.yaml"); }, "s.yaml:");
 }
 
 TEST(TleOrbit, ScenarioKeyAndBadSets) {
-  const io::LoadedScenario ls = io::parse_scenario(kTleScenario, "s.yaml");
+  const assemble::LoadedScenario ls = assemble::parse_scenario(kTleScenario, "s.yaml");
   const Scenario& sc = ls.scenario;
   EXPECT_EQ(sc.orbit_propagation, OrbitPropagation::sgp4);
   ASSERT_TRUE(sc.tle.has_value());
@@ -183,17 +184,17 @@ TEST(TleOrbit, ScenarioKeyFromAFile) {
     const auto b = s.find("attitude:");
     return s.replace(a, b - a, tle + "\n");
   };
-  const io::LoadedScenario by_catalog =
-      io::parse_scenario(with("  tle: {file: two.tle, catalog: 25545}"), "s.yaml", dir.string());
+  const assemble::LoadedScenario by_catalog =
+      assemble::parse_scenario(with("  tle: {file: two.tle, catalog: 25545}"), "s.yaml", dir.string());
   EXPECT_EQ(by_catalog.scenario.tle->catalog_number, 25545);
-  const io::LoadedScenario by_name =
-      io::parse_scenario(with("  tle: {file: two.tle, name: ISS (ZARYA)}"), "s.yaml", dir.string());
+  const assemble::LoadedScenario by_name =
+      assemble::parse_scenario(with("  tle: {file: two.tle, name: ISS (ZARYA)}"), "s.yaml", dir.string());
   EXPECT_EQ(by_name.scenario.tle->catalog_number, 25544);
   test::expect_error(
-      [&] { (void)io::parse_scenario(with("  tle: {file: two.tle}"), "s.yaml", dir.string()); },
+      [&] { (void)assemble::parse_scenario(with("  tle: {file: two.tle}"), "s.yaml", dir.string()); },
       "s.yaml:6: orbit.tle: 2 element sets");
   test::expect_error(
-      [&] { (void)io::parse_scenario(with("  tle: {file: two.tle, catalog: 1}"), "s.yaml", dir.string()); },
+      [&] { (void)assemble::parse_scenario(with("  tle: {file: two.tle, catalog: 1}"), "s.yaml", dir.string()); },
       {"s.yaml:6: orbit.tle:", "no element set"});
   std::filesystem::remove_all(dir);
 }

@@ -17,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include "magadcs/assemble/assemble.hpp"
 #include "magadcs/io/dispersions.hpp"
 #include "magadcs/io/scenario.hpp"
 #include "magadcs/sim/simulator.hpp"
@@ -68,7 +69,7 @@ class Campaign {
   [[nodiscard]] const std::string& source() const { return source_; }
   [[nodiscard]] const std::string& base_dir() const { return base_dir_; }
   [[nodiscard]] std::uint64_t seed() const { return seed_; }
-  [[nodiscard]] const io::LoadedScenario& nominal() const { return nominal_; }
+  [[nodiscard]] const assemble::LoadedScenario& nominal() const { return nominal_; }
   [[nodiscard]] const io::Dispersions& dispersions() const { return dispersions_; }
 
   // Run i's truth (the scenario it simulates) and applied values.
@@ -82,7 +83,7 @@ class Campaign {
  private:
   std::string text_, source_, base_dir_;
   std::uint64_t seed_ = 0;
-  io::LoadedScenario nominal_;
+  assemble::LoadedScenario nominal_;
   io::Dispersions dispersions_;
 };
 

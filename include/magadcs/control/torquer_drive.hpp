@@ -50,9 +50,9 @@ struct TorquerSpec {
 // Throws Error naming the field: a negative or non-finite time constant or blanking window, a
 // duty outside (0, 1], levels below 0 or above 2^20, a negative resistance or N A, a resistance
 // without N A, PWM levels or a linear drive with resistances without a finite moment limit on
-// every axis (the full scale), and
-// (with period_s > 0, the flight computer's period) a blanking window not shorter than it.
-void validate(const TorquerSpec& spec, const MomentLimits& limits, double period_s);
+// every axis (the full scale). The blanking window against the flight computer's period is a
+// rule of the scenario (sim/rules.hpp).
+void validate(const TorquerSpec& spec, const MomentLimits& limits);
 
 class TorquerDrive {
  public:

@@ -18,19 +18,21 @@ std::string floquet_json(const control::FloquetResult& f);
 
 // The design of ls's controller section; with the check over several orbits (design's
 // multi_orbit_check) where one was made: keys floquet_5_orbits and verdict_5_orbits.
-std::string design_json(const LoadedScenario& ls, const control::Design& d,
+std::string design_json(const ScenarioConfig& ls, const control::Design& d,
                         const std::optional<control::FloquetResult>& over_orbits = std::nullopt);
 
 // The search's start and result (kind lqr: q_diag, K; kind pd: Kp, Kd), with the options that
 // shaped it.
-std::string optimize_json(const LoadedScenario& ls, const control::ScenarioOptimizeOptions& opt,
+std::string optimize_json(const ScenarioConfig& ls, const control::ScenarioOptimizeOptions& opt,
                           const control::ScenarioOptimizeResult& r);
 
 // The capture angles, with the options as the user gave them in degrees.
 struct RobustnessRequest {
   double resolution_deg, min_angle_deg, max_angle_deg;
 };
-std::string robustness_json(const LoadedScenario& ls, const control::RobustnessOptions& o,
-                            const RobustnessRequest& given, const control::RobustnessResult& r);
+// controller: the name of the law the runs flew (control::Controller::name).
+std::string robustness_json(const ScenarioConfig& ls, const std::string& controller,
+                            const control::RobustnessOptions& o, const RobustnessRequest& given,
+                            const control::RobustnessResult& r);
 
 }  // namespace magadcs::io

@@ -71,10 +71,10 @@ struct AppliedValue {
 };
 
 struct DispersedScenario {
-  LoadedScenario loaded;  // controller empty unless options.design_controller
+  ScenarioConfig config;  // the run's truth and laws, read and checked (nothing designed)
   std::vector<AppliedValue> applied;
   std::uint64_t run_seed = 0;
-  // the reader's Error for a draw out of a key's range (the run fails; `loaded` is then empty)
+  // the reader's Error for a draw out of a key's range (the run fails; `config` is then empty)
   std::optional<std::string> failure;
 };
 

@@ -1,5 +1,6 @@
 // Scenario files (YAML, yaml-cpp): a spacecraft, its orbit, the field, the initial attitude,
-// the controller, the integrator and the run. docs/scenario.md documents every key.
+// the controller, the integrator and the run. docs/scenario.md documents every key. The reader
+// gives a checked configuration; assemble/assemble.hpp designs its laws and gives what runs.
 //
 // Every problem is an Error "FILE:LINE: KEY.PATH: cause": unknown keys, wrong types, missing
 // required keys and values out of range.
@@ -7,19 +8,46 @@
 
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <string>
 
-#include "magadcs/control/controller.hpp"
+#include "magadcs/control/bdot.hpp"
+#include "magadcs/control/modes.hpp"
 #include "magadcs/design/design.hpp"
 #include "magadcs/design/tune.hpp"
-#include "magadcs/sim/simulator.hpp"
+#include "magadcs/sim/scenario.hpp"
 
 namespace magadcs::io {
 
-struct LoadedScenario {
+// The flight computer's laws as the file gives them (controller, or modes), read and checked but
+// not designed: assemble/assemble.hpp designs and builds them.
+struct LawConfig {
+  enum class Kind {
+    linear,  // controller.type none, pd, lqr or periodic_lqr (ScenarioConfig::design)
+    bdot,    // controller.type bdot
+    modes,   // modes: B-dot (detumble) and the linear law (pointing) under a mode manager
+  };
+  Kind kind = Kind::linear;
+  // Kind::bdot: the law; Kind::modes: the detumble law (its period the manager's)
+  std::optional<control::BdotSpec> bdot;
+  // its gain is the Avanzini-Giulietti formula of the scenario (gain: avanzini_giulietti),
+  // computed by the assembly; where the file asks for it ("FILE:LINE: KEY" of the gain)
+  std::optional<std::string> bdot_formula_gain_at;
+  std::optional<control::ModeSwitching> switching;  // Kind::modes
+  bool start_pointing = false;                      // Kind::modes: modes.start is pointing
+  // The flight computer's period [s] (0: a continuous law)
+  double sample_period_s = 0.0;
+  // "FILE:LINE: KEY" of the linear law's section (controller or modes.pointing): its design's
+  // errors are reported there
+  std::string linear_at;
+};
+
+// A scenario file read and checked: the truth (sim::Scenario), the linear law's section and the
+// flight computer's laws. Nothing is designed.
+struct ScenarioConfig {
   sim::Scenario scenario;
-  std::unique_ptr<control::Controller> controller;  // the nonlinear loop's (an LQR is designed)
-  control::DesignSpec design;                       // the controller section, for magadcs design
+  control::DesignSpec design;  // the linear law's section (controller or modes.pointing), for magadcs design
+  LawConfig laws;
   std::string source;  // the file
 };
 
@@ -30,25 +58,21 @@ struct LoadedScenario {
 inline constexpr std::size_t kMaxNameBytes = 100;
 void check_scenario_name(const std::string& name);
 
-LoadedScenario load_scenario(const std::string& path);
-// The same from text; `source` names it in messages, `base_dir` resolves relative model paths.
-LoadedScenario parse_scenario(const std::string& yaml_text, const std::string& source,
-                              const std::string& base_dir = ".");
-
-// How much of a scenario parse_scenario builds. A campaign designs its controller once, on the
-// nominal scenario, and reads each run's dispersed truth without it (io/dispersions.hpp).
+// How a scenario is read.
 struct ParseOptions {
-  // false: the truth only (LoadedScenario::controller stays empty and no LQR is designed; the
-  // controller section is still read and checked, and LoadedScenario::design is filled)
-  bool design_controller = true;
   // used in place of loading field.model (the runs of a campaign share the nominal's model,
   // which no dispersion can change); empty: loaded from the file's name
   std::shared_ptr<const field::FieldModel> field_model;
   // added to the file's epoch as it is read, before anything depends on it [s]
   double epoch_offset_s = 0.0;
 };
-LoadedScenario parse_scenario(const std::string& yaml_text, const std::string& source,
-                              const std::string& base_dir, const ParseOptions& options);
+
+// Reads and checks a scenario: every key's type and range, and every rule between keys
+// (sim/rules.hpp), each with the file and line. Designs nothing.
+ScenarioConfig read_scenario_file(const std::string& path);
+// The same from text; `source` names it in messages, `base_dir` resolves relative model paths.
+ScenarioConfig read_scenario(const std::string& yaml_text, const std::string& source,
+                             const std::string& base_dir = ".", const ParseOptions& options = {});
 
 // A requirements file for `magadcs tune` (control/tune.hpp), every key with its unit:
 //   settle: {within_orbits: 5, to_deg: 2}

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "magadcs/design/design.hpp"
+#include "magadcs/assemble/assemble.hpp"
 #include "magadcs/io/scenario.hpp"
 #include "magadcs/sim/simulator.hpp"
 
@@ -94,7 +95,7 @@ struct RunOptions {
 
 CaseRun run_case(const ThesisCase& c, control::Conventions conv, RateReading reading, const RunOptions& opt = {});
 // A user's scenario, as `magadcs run` does it.
-CaseRun run_scenario(const io::LoadedScenario& ls, const RunOptions& opt = {});
+CaseRun run_scenario(const assemble::LoadedScenario& ls, const RunOptions& opt = {});
 
 // Writes DIR/cases.json and DIR/cases/<slug>/{nonlinear,ltv,lti}.csv and design.json for the
 // runs (docs/report.md describes the layout), then DIR/report.html through the report script
