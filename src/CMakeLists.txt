@@ -51,6 +51,8 @@ add_library(magadcs
   control/bdot.cpp
   control/modes.cpp
   control/pd.cpp
+  control/attitude_estimator.cpp
+  control/flight_computer.cpp
   determination/wahba.cpp
   determination/mekf.cpp
   design/riccati.cpp
@@ -70,7 +72,7 @@ add_library(magadcs
   hardware/coil.cpp
   hardware/analysis.cpp
   sim/simulator.cpp
-  sim/estimator.cpp
+  sim/attitude_sensors.cpp
   sim/rules.cpp
   io/scenario.cpp
   io/scenario_environment.cpp

@@ -28,6 +28,7 @@ add_executable(magadcs_tests
   sim/test_disturbances.cpp
   sim/test_tle_orbit.cpp
   sim/test_estimator.cpp
+  sim/test_flight_computer.cpp
   io/test_scenario.cpp
   io/test_results.cpp
   io/test_scenario_hardware.cpp
@@ -107,3 +108,15 @@ if(NOT MAGADCS_SANITIZE AND NOT MAGADCS_FUZZ)
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER})
   set_tests_properties(install.consumer PROPERTIES LABELS install TIMEOUT 900 SKIP_RETURN_CODE 77)
 endif()
+
+# The flight computer cannot see the plant (docs/architecture.md): its header and the filter's
+# include, at any depth, nothing of sim/ (the plant), nor of the layers above it.
+get_target_property(magadcs_eigen_dirs Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+foreach(h control/flight_computer.hpp control/attitude_estimator.hpp)
+  string(REPLACE "/" "." hname ${h})
+  add_test(NAME architecture.${hname}_sees_no_plant
+           COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER} -DHEADER=${PROJECT_SOURCE_DIR}/include/magadcs/${h}
+                   "-DINCLUDES=${PROJECT_SOURCE_DIR}/include;${PROJECT_BINARY_DIR}/include;${magadcs_eigen_dirs}"
+                   "-DFORBIDDEN=sim;io;assemble;design;campaign;reproduce"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_includes.cmake)
+endforeach()

@@ -20,6 +20,8 @@ mkdir -p "$work"
 flags=(-G Ninja -DCMAKE_BUILD_TYPE=Release -DMAGADCS_LTO=OFF -DCMAKE_CXX_FLAGS=-ffp-contract=off
        -DMAGADCS_BUILD_TESTS=OFF -DMAGADCS_BUILD_BENCH=OFF -DMAGADCS_PYTHON=OFF)
 build() {  # SOURCE BUILD
+  # a build folder configured for another source folder is made again
+  if [ -f "$2/CMakeCache.txt" ] && ! grep -qx "CMAKE_HOME_DIRECTORY:INTERNAL=$1" "$2/CMakeCache.txt"; then rm -rf "$2"; fi
   cmake -S "$1" -B "$2" "${flags[@]}" >/dev/null
   cmake --build "$2" --target magadcs_cli >/dev/null
 }

@@ -161,7 +161,7 @@ void read_estimator(const Reader& rd, const YAML::Node& n, sim::Hardware& hw) {
              "magnetometer_sigma_deg", "sun_sensor_sigma_deg", "camera_sigma_deg",
              "field_reference_sigma_deg", "gyro_arw_deg_per_rth", "gyro_rrw_deg_per_h_per_rth",
              "model_rate_walk_deg_per_s_per_rts", "model_rate_noise_deg_per_rts"});
-    sim::EstimatorSpec spec;
+    control::EstimatorSpec spec;
     const bool gyro = hw.gyro.has_value();
     // the keys of the other configuration are refused: a gyro's bias, or the gyro-less model's rate
     const auto only = [&](const char* key, bool ok, const std::string& why) {
@@ -230,7 +230,7 @@ void read_estimator(const Reader& rd, const YAML::Node& n, sim::Hardware& hw) {
       rd.fail(gyro ? e["bias_sigma0_deg_per_h"] : e["rate_sigma0_deg_per_s"],
               P + (gyro ? ".bias_sigma0_deg_per_h" : ".rate_sigma0_deg_per_s"),
               "must be > 0: the filter's first covariance must be positive definite");
-    checked(rd, e, P, [&] { sim::validate(spec); });
+    checked(rd, e, P, [&] { control::validate(spec); });
     hw.estimator = spec;
   }
 }

@@ -17,6 +17,7 @@
 #include <optional>
 
 #include "magadcs/error.hpp"
+#include "magadcs/control/flight_computer.hpp"
 #include "magadcs/orbit/orbital_frame.hpp"
 #include "magadcs/sim/rules.hpp"
 #include "right_hand_side.hpp"
@@ -38,6 +39,13 @@ void normalise(X& x) {
     throw Error("simulation diverged: the attitude quaternion is not finite");
   const double inv = n * (1.0 / n2);  // = 1 / n, square root and quotient side by side
   for (int i = 0; i < 4; ++i) x[static_cast<std::size_t>(i)] *= inv;
+}
+
+// dq(e) q: q turned by the rotation vector e [rad] (body axes), exactly.
+Quaternion turned(const Quaternion& q, const Eigen::Vector3d& e) {
+  const double a = e.norm();
+  if (a == 0.0) return q;
+  return (Quaternion::from_axis_angle(e / a, a) * q).normalized();
 }
 
 void require(bool ok, const std::string& what) {
@@ -136,7 +144,41 @@ class FlightCycle {
   long k_ = 0;
 };
 
+// The flight computer of a sampled law on sc (make_flight_computer), theta0 the Earth rotation
+// angle at the epoch.
+control::FlightComputer flight_computer(const Scenario& sc, std::unique_ptr<control::Controller> law, double theta0) {
+  std::optional<control::AttitudeEstimator> estimator;
+  if (const auto& es = sc.hardware.estimator) {
+    control::EstimatorModel em;
+    em.gyro = sc.hardware.gyro.has_value();
+    // the magnetometer's white noise and its LSB's (uniform: q^2 / 12) per axis
+    if (const auto& ms = sc.hardware.magnetometer; ms && !ms->ideal()) {
+      const control::Magnetometer mag(*ms, law->sample_period_s(), sc.seed);
+      em.magnetometer_sigma_T = std::hypot(mag.noise_sigma_T(), ms->quantum_T / std::sqrt(12.0));
+    }
+    em.sun_sensors = sc.hardware.sun_sensors;
+    em.camera = sc.hardware.camera;
+    em.inertia = sc.spacecraft.inertia;
+    em.mu_m3ps2 = sc.mu;
+    em.epoch = sc.epoch;
+    em.duration_s = sc.duration_s;
+    estimator.emplace(*es, em);
+  }
+  std::optional<control::FlightFieldModel> flight_field;
+  if (const auto& ff = sc.hardware.flight_field)
+    flight_field = control::FlightFieldModel{ff->model, ff->options, ff->frozen_year, sc.epoch.decimal_year(),
+                                             theta0,    sc.field.earth_rate_radps};
+  return control::FlightComputer(std::move(law), std::move(flight_field), std::move(estimator));
+}
+
 }  // namespace
+
+control::FlightComputer make_flight_computer(const Scenario& sc, const control::Controller& law) {
+  std::unique_ptr<control::Controller> c = law.clone();
+  c->reset();
+  if (!(c->sample_period_s() > 0.0)) throw Error("flight computer: the law is continuous (give it a sample period)");
+  return flight_computer(sc, std::move(c), sc.field.theta_g0_rad ? *sc.field.theta_g0_rad : sc.epoch.gmst_rad());
+}
 
 Equilibrium equilibrium(const Scenario& sc) {
   if (!sc.q_bo_target) return orbit_pointing_equilibrium(sc.spacecraft.inertia);
@@ -167,16 +209,21 @@ const Scenario& with_tle_state(const Scenario& sc, std::optional<Scenario>& copy
   copy->orbit0 = parts::TleOrbit(*sc.tle, sc.epoch, sc.mu, sc.tle_node_step_s).exact(0.0);
   return *copy;
 }
-Result run(const Scenario& sc, const control::Controller& controller, SampleSink* sink);
+Result run(const Scenario& sc, const control::Controller& controller, SampleSink* sink, FlightObserver* observer);
 }  // namespace
 
 Result simulate(const Scenario& scenario, const control::Controller& controller, SampleSink* sink) {
+  return simulate(scenario, controller, sink, nullptr);
+}
+
+Result simulate(const Scenario& scenario, const control::Controller& controller, SampleSink* sink,
+                FlightObserver* observer) {
   std::optional<Scenario> copy;
-  return run(with_tle_state(scenario, copy), controller, sink);
+  return run(with_tle_state(scenario, copy), controller, sink, observer);
 }
 
 namespace {
-Result run(const Scenario& sc, const control::Controller& controller, SampleSink* sink) {
+Result run(const Scenario& sc, const control::Controller& controller, SampleSink* sink, FlightObserver* observer) {
   validate(sc);
   const Equilibrium eq = equilibrium(sc);
   const auto wall0 = std::chrono::steady_clock::now();
@@ -188,6 +235,8 @@ Result run(const Scenario& sc, const control::Controller& controller, SampleSink
   check_rules(sc, period);
   const double theta0 = sc.field.theta_g0_rad ? *sc.field.theta_g0_rad : sc.epoch.gmst_rad();
   RightHandSide plant(sc, *ctrl, theta0, sc.epoch.decimal_year());
+  // the law (owned by the flight computer of a sampled law, below)
+  control::Controller* const law = ctrl.get();
 
   // Initial state: q_bi = q_bo q_oi (R_bi = R_bo R_oi), w_bi from eq. 3.29 if w0 is w_bo.
   const Eigen::Vector3d r0 = sc.orbit0.r_eci_m, v0 = sc.orbit0.v_eci_mps;
@@ -227,24 +276,24 @@ Result run(const Scenario& sc, const control::Controller& controller, SampleSink
   std::optional<FlightCycle> cycle;
   std::optional<control::TorquerDrive> drive;
   std::optional<control::Magnetometer> magnetometer;
-  std::optional<FlightEstimator> estimator;
+  // the flight computer of a sampled law (control/flight_computer.hpp): it owns the law, the
+  // filter and the flight field model, and is given readings only; the plant's attitude sensors
+  std::optional<control::FlightComputer> fc;
+  std::optional<AttitudeSensors> attitude_sensors;
   if (!plant.continuous()) {
     cycle.emplace(period, torquers);
     drive.emplace(torquers, sc.spacecraft.limits);
     plant.use_drive(&*drive, drive->dynamic() && sc.integrator.method != Integrator::rk4);
     if (sc.hardware.magnetometer && !sc.hardware.magnetometer->ideal())
       magnetometer.emplace(*sc.hardware.magnetometer, period, sc.seed);
-    if (const auto& es = sc.hardware.estimator) {
-      // the magnetometer's white noise and its LSB's (uniform: q^2 / 12) per axis
-      const double q = magnetometer ? sc.hardware.magnetometer->quantum_T : 0.0;
-      const double sigma_T = magnetometer ? std::hypot(magnetometer->noise_sigma_T(), q / std::sqrt(12.0)) : 0.0;
-      estimator.emplace(*es, sc.hardware.gyro, sc.hardware.sun_sensors, sc.hardware.camera, sigma_T,
-                        sc.spacecraft.inertia, sc.epoch, sc.duration_s,
-                        sc.environment.shadow == ShadowModel::conical       ? parts::Shadow::conical
-                        : sc.environment.shadow == ShadowModel::cylindrical ? parts::Shadow::cylindrical
-                                                                            : parts::Shadow::none,
-                        sc.seed);
-    }
+    fc.emplace(flight_computer(sc, std::move(ctrl), theta0));
+    if (sc.hardware.estimator)
+      attitude_sensors.emplace(sc.hardware.gyro, sc.hardware.sun_sensors, sc.hardware.camera, sc.epoch,
+                               sc.duration_s, sc.environment.sun_step_s,
+                               sc.environment.shadow == ShadowModel::conical       ? parts::Shadow::conical
+                               : sc.environment.shadow == ShadowModel::cylindrical ? parts::Shadow::cylindrical
+                                                                                   : parts::Shadow::none,
+                               sc.seed);
   } else if (sc.hardware.torquers) {
     drive.emplace(torquers, sc.spacecraft.limits);  // for the power of a continuous law's moment
   }
@@ -265,75 +314,70 @@ Result run(const Scenario& sc, const control::Controller& controller, SampleSink
   };
   Eigen::Vector3d B_read = Eigen::Vector3d::Zero();  // the field the law read at its last sample
   Eigen::Vector3d B_read_error = Eigen::Vector3d::Zero();  // and its error
-  sum.modes = ctrl->mode_names();
-  int mode = ctrl->mode();
+  sum.modes = law->mode_names();
+  int mode = law->mode();
   // the coils' moment at the last interval's end (the drive's integrals give it), for the events
   // at that time: no second evaluation of the exponentials
   double m_end_t = std::numeric_limits<double>::quiet_NaN();
   Eigen::Vector3d m_end = Eigen::Vector3d::Zero();
   auto coil_moment_now = [&]() -> Eigen::Vector3d { return t == m_end_t ? m_end : drive->moment(t); };
+  SensedTruth last_truth;  // at the last cycle, for the estimate's record
   auto handle_event = [&](FlightCycle::Kind kind) {
     if (kind == FlightCycle::off) {
       drive->switch_to(t, Eigen::Vector3d::Zero(), coil_moment_now());
       plant.hold_applied(Eigen::Vector3d::Zero());
       return;
     }
-    control::Measurement m;
-    plant.measurement(t, x, m);
-    const Eigen::Vector3d B_true = m.B_body_T;
+    // the plant's side: the truth at t_k and what the sensors make of it
+    control::Measurement truth;
+    plant.measurement(t, x, truth);
     const Quaternion q_bi = Quaternion(x[0], x[1], x[2], x[3]).normalized();
-    std::optional<Eigen::Vector3d> B_model_eci;
-    if (const auto& ff = sc.hardware.flight_field) {
-      // the flight software's model at the true position (in body axes by the true attitude, or
-      // by the estimate's where there is an estimator)
-      const double th = theta0 + sc.field.earth_rate_radps * t, c = std::cos(th), s = std::sin(th);
-      const Eigen::Vector3d r(x[7], x[8], x[9]);
-      const Eigen::Vector3d r_e(c * r.x() + s * r.y(), -s * r.x() + c * r.y(), r.z());  // ECI -> ECEF
-      const double year = ff->frozen_year ? *ff->frozen_year : sc.epoch.decimal_year() + t / (365.25 * 86400.0);
-      const Eigen::Vector3d B_e = ff->model->ecef(year, r_e, ff->options);
-      B_model_eci = Eigen::Vector3d(c * B_e.x() - s * B_e.y(), s * B_e.x() + c * B_e.y(), B_e.z());
-      m.B_model_body_T = q_bi.matrix() * *B_model_eci;
-    }
+    control::FlightReadings in;
+    control::AttitudeReadings& rd = in.sensors;
+    rd.t_s = t;
+    rd.r_eci_m = Eigen::Vector3d(x[7], x[8], x[9]);  // a GPS receiver's
+    rd.v_eci_mps = Eigen::Vector3d(x[10], x[11], x[12]);
     const Eigen::Vector3d m_coils = coil_moment_now();
-    if (magnetometer) m.B_body_T = magnetometer->read(t, m.B_body_T, m_coils);
-    B_read = m.B_body_T;
-    B_read_error = m.B_body_T - B_true;
-    if (estimator) {
-      // the law acts on the estimate (sim/estimator.hpp); the filter's reference field is the
-      // flight model's where there is one, else the truth's
-      EstimatorInputs in;
-      in.t_s = t;
-      in.q_bi = q_bi;
-      in.w_bi_radps = m.w_bi_radps;
-      in.r_eci_m = Eigen::Vector3d(x[7], x[8], x[9]);
-      in.v_eci_mps = Eigen::Vector3d(x[10], x[11], x[12]);
-      in.B_body_read_T = m.B_body_T;
-      in.B_ref_eci_T = B_model_eci ? *B_model_eci : Eigen::Vector3d(q_bi.matrix().transpose() * B_true);
-      in.B_model_eci_T = B_model_eci;
-      in.mu_m3ps2 = sc.mu;
-      const Eigen::Vector3d dBdt = m.dBdt_body_Tps;
-      m = estimator->cycle(in);
-      m.dBdt_body_Tps = dBdt;
+    rd.B_body_T = magnetometer ? magnetometer->read(t, truth.B_body_T, m_coils) : truth.B_body_T;
+    B_read = rd.B_body_T;
+    B_read_error = rd.B_body_T - truth.B_body_T;
+    // a flight software without a field model of its own compares the magnetometer with a
+    // perfect model's field
+    rd.B_ref_eci_T = q_bi.matrix().transpose() * truth.B_body_T;
+    in.dBdt_body_Tps = truth.dBdt_body_Tps;
+    if (attitude_sensors) {
+      attitude_sensors->read({t, q_bi, truth.w_bi_radps, rd.r_eci_m}, rd);
+      if (!fc->estimator()->started()) {
+        // the first estimate handed to the flight software: the truth turned by the first error
+        const control::EstimatorSpec& es = *sc.hardware.estimator;
+        rd.first = control::AttitudeReadings::First{turned(q_bi, es.initial_error_rad),
+                                                    truth.w_bi_radps + es.initial_rate_error_radps};
+      }
+      last_truth = {t, q_bi, truth.w_bi_radps, rd.r_eci_m};
+    } else {
+      in.attitude = control::FlightReadings::Attitude{truth.q_bo, q_bi, truth.w_bo_radps, truth.w_bi_radps};
     }
+    // the flight computer's side
     Eigen::Vector3d cmd;
     try {
-      cmd = ctrl->command(m);
+      cmd = fc->cycle(in);
     } catch (const Error& e) {  // say where in the run, and what the law read
       throw Error("the law's sample at t = " + format_number(t, 10) + " s (the field it read: " +
-                  format_number(m.B_body_T.norm() * 1e9, 6) + " nT" +
+                  format_number(rd.B_body_T.norm() * 1e9, 6) + " nT" +
                   (magnetometer ? ", from the magnetometer, hardware.magnetometer" : "") + "): " + e.what());
     }
     drive->switch_to(t, drive->target(limited ? control::apply_limits(cmd, sc.spacecraft.limits) : cmd), m_coils);
-    if (estimator) estimator->applied(drive->target());
+    fc->applied(drive->target());
+    if (observer != nullptr) observer->cycle(in, cmd, drive->target());
     plant.set_command(cmd, drive->target());
     plant.hold_applied(drive->target());
     period_target = drive->target();
     if (drive->spec().has_power()) period_drive.emplace(*drive), period_start = t;  // its power: at a record
-    if (ctrl->mode() != mode) {
-      sum.mode_changes.push_back({t, mode, ctrl->mode()});
-      if (ctrl->mode() == 1 && sum.modes.size() == 2 && sum.modes[1] == "pointing" && !sum.detumble_time_s)
+    if (law->mode() != mode) {
+      sum.mode_changes.push_back({t, mode, law->mode()});
+      if (law->mode() == 1 && sum.modes.size() == 2 && sum.modes[1] == "pointing" && !sum.detumble_time_s)
         sum.detumble_time_s = t;
-      mode = ctrl->mode();
+      mode = law->mode();
     }
   };
   auto events_due = [&]() {
@@ -354,7 +398,9 @@ Result run(const Scenario& sc, const control::Controller& controller, SampleSink
     s.mode = mode;
     s.B_measured_body_T = cycle ? B_read : s.B_body_T;
     s.B_measurement_error_T = cycle ? B_read_error : Eigen::Vector3d::Zero();
-    if (estimator) s.estimate = estimator->record();
+    if (attitude_sensors)
+      s.estimate = estimate_record(*fc->estimator(), last_truth.q_bi, last_truth.w_bi_radps,
+                                   attitude_sensors->gyro_bias_radps());
     if (drive && cycle) {
       // the period's duty and its mean power
       s.duty = drive->duty_of(period_target);

@@ -1,4 +1,5 @@
-// Attitude determination in the loop (sim/estimator.hpp): the law on the filter's estimate.
+// Attitude determination in the loop (control/attitude_estimator.hpp flown by the flight computer,
+// control/flight_computer.hpp; the sensors sim/attitude_sensors.hpp): the law on the filter's estimate.
 // References: the true-state run of the same scenario (ideal sensors), the chi-square
 // distribution of the normalised estimation error squared (Boost.Math), the Earth's shadow.
 #include <gtest/gtest.h>

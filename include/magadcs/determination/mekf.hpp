@@ -23,7 +23,7 @@
 // (Joseph's form, which keeps P symmetric and positive definite).
 // The gyro-less variant is the same filter propagated with a rate that is not measured (the
 // dynamics model's) as w_meas: the bias states then carry the error of that rate, a random walk
-// of density sigma_u, and set_bias() moves their estimate into the model (sim/estimator.hpp).
+// of density sigma_u, and set_bias() moves their estimate into the model (control/attitude_estimator.hpp).
 #pragma once
 
 #include <Eigen/Core>
@@ -55,7 +55,7 @@ class Mekf {
   [[nodiscard]] const Quaternion& q_br() const { return q_; }
   [[nodiscard]] const Eigen::Vector3d& bias_radps() const { return b_; }
   // Sets the bias estimate, the covariance unchanged: the gyro-less filter moves the estimated
-  // error of its model's rate into the model (sim/estimator.hpp) and zeroes it here.
+  // error of its model's rate into the model (control/attitude_estimator.hpp) and zeroes it here.
   void set_bias(const Eigen::Vector3d& b_radps) { b_ = b_radps; }
   [[nodiscard]] const Matrix6d& P() const { return P_; }
   // The rate estimate at the last propagation: w_meas - bias

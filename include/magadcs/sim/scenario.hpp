@@ -26,7 +26,7 @@
 #include "magadcs/field/model.hpp"
 #include "magadcs/orbit/elements.hpp"
 #include "magadcs/orbit/tle.hpp"
-#include "magadcs/sim/estimator_spec.hpp"
+#include "magadcs/control/attitude_estimator.hpp"
 #include "magadcs/time/epoch.hpp"
 
 namespace magadcs::sim {
@@ -88,13 +88,13 @@ struct Hardware {
     std::optional<double> frozen_year;  // the decimal year its coefficients are evaluated at
   };
   std::optional<FlightField> flight_field;
-  // Attitude determination in the loop (sim/estimator.hpp, docs/determination.md): with an
+  // Attitude determination in the loop (control/attitude_estimator.hpp, docs/determination.md): with an
   // estimator the law acts on the filter's estimate from these sensors and the magnetometer;
   // without one it is given the true attitude and rate, and the sensors are not read.
   std::optional<control::GyroSpec> gyro;
   std::optional<control::SunSensorSpec> sun_sensors;
   std::optional<control::VectorCameraSpec> camera;
-  std::optional<EstimatorSpec> estimator;
+  std::optional<control::EstimatorSpec> estimator;
 };
 
 enum class Integrator { rk4, dopri5, rkf78 };

@@ -25,8 +25,9 @@
 #include "magadcs/attitude/equilibrium.hpp"
 #include "magadcs/attitude/quaternion.hpp"
 #include "magadcs/control/controller.hpp"
+#include "magadcs/control/flight_computer.hpp"
 #include "magadcs/orbit/tle.hpp"
-#include "magadcs/sim/estimator.hpp"
+#include "magadcs/sim/attitude_sensors.hpp"
 #include "magadcs/sim/scenario.hpp"
 
 namespace magadcs::sim {
@@ -150,6 +151,26 @@ void set_tle_orbit(Scenario& sc, const orbit::Tle& tle);
 // (cloned, so the caller's stays untouched). With a sink, each sample goes to it as it is
 // recorded and Result::history stays empty: the run's memory does not grow with its length.
 Result simulate(const Scenario& sc, const control::Controller& controller, SampleSink* sink = nullptr);
+
+// What the flight computer of a sampled law (control/flight_computer.hpp) is given and commands
+// at each cycle: a run's flight data, and the check that its commands follow from its readings
+// alone (tests/sim/test_flight_computer.cpp). cycle() may throw; the run stops then.
+class FlightObserver {
+ public:
+  virtual ~FlightObserver() = default;
+  // in: the readings; command: the law's; applied: what the torquers were set to (after the
+  // limits and the drive), which the flight computer is told (FlightComputer::applied)
+  virtual void cycle(const control::FlightReadings& in, const Eigen::Vector3d& command_Am2,
+                     const Eigen::Vector3d& applied_Am2) = 0;
+};
+// The flight computer simulate() builds for a sampled law on sc: the law (cloned and reset), the
+// attitude filter of sc.hardware.estimator and the flight field model of
+// sc.hardware.flight_field. Error for a continuous law.
+control::FlightComputer make_flight_computer(const Scenario& sc, const control::Controller& law);
+
+// simulate() with an observer of the flight computer's cycles (none for a continuous law).
+Result simulate(const Scenario& sc, const control::Controller& controller, SampleSink* sink,
+                FlightObserver* observer);
 
 // The state the integrators advance: q_bi (4), w_bi (3, rad/s, body axes), r (3, m, ECI),
 // v (3, m/s, ECI).
