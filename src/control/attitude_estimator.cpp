@@ -62,7 +62,7 @@ AttitudeEstimator::AttitudeEstimator(const EstimatorSpec& spec, const EstimatorM
   if (model_.sun_sensors || model_.camera) sun_track_.emplace(model_.epoch, model_.duration_s + 60.0, 3600.0);
 }
 
-Measurement AttitudeEstimator::cycle(const AttitudeReadings& in) {
+Measurement AttitudeEstimator::cycle(const AttitudeReadings& in, const std::optional<Eigen::Vector3d>& B_model_eci_T) {
   const Eigen::Vector3d r_hat = in.r_eci_m.normalized();
   // the flight software's torque model over the last period, held from t_(k-1): the gravity
   // gradient at the estimated attitude and the position then, and the moment applied from then
@@ -129,10 +129,11 @@ Measurement AttitudeEstimator::cycle(const AttitudeReadings& in) {
     ++vectors;
   };
   const double B = in.B_body_T.norm();
-  if (B > 0.0 && in.B_ref_eci_T.norm() > 0.0) {
+  const Eigen::Vector3d& B_ref = B_model_eci_T ? *B_model_eci_T : in.B_ref_eci_T;
+  if (B > 0.0 && B_ref.norm() > 0.0) {
     const double s_sensor =
         spec_.magnetometer_sigma_rad > 0.0 ? spec_.magnetometer_sigma_rad : model_.magnetometer_sigma_T / B;
-    update(in.B_body_T, in.B_ref_eci_T, std::hypot(s_sensor, spec_.field_reference_sigma_rad));
+    update(in.B_body_T, B_ref, std::hypot(s_sensor, spec_.field_reference_sigma_rad));
   }
   if (sun_track_) {
     const Eigen::Vector3d r_sun = sun_track_->r_eci_m(in.t_s);
@@ -178,7 +179,7 @@ Measurement AttitudeEstimator::cycle(const AttitudeReadings& in) {
   const Eigen::Vector3d w_oi_eci = in.r_eci_m.cross(in.v_eci_mps) / in.r_eci_m.squaredNorm();
   m.w_bo_radps = w_est - q_est.matrix() * w_oi_eci;
   m.B_body_T = in.B_body_T;
-  if (in.B_model_eci_T) m.B_model_body_T = q_est.matrix() * *in.B_model_eci_T;
+  if (B_model_eci_T) m.B_model_body_T = q_est.matrix() * *B_model_eci_T;
   return m;
 }
 

@@ -31,10 +31,7 @@ Eigen::Vector3d FlightComputer::cycle(const FlightReadings& in) {
   Measurement m;
   if (estimator_) {
     // the filter's reference field is the flight model's where there is one
-    AttitudeReadings a = s;
-    a.B_model_eci_T = B_model_eci;
-    if (B_model_eci) a.B_ref_eci_T = *B_model_eci;
-    m = estimator_->cycle(a);
+    m = estimator_->cycle(s, B_model_eci);
   } else {
     if (!in.attitude)
       throw Error("flight computer: no attitude at t = " + format_number(s.t_s, 10) + " s (no filter)");
@@ -47,7 +44,6 @@ Eigen::Vector3d FlightComputer::cycle(const FlightReadings& in) {
     if (B_model_eci) m.B_model_body_T = at.q_bi.matrix() * *B_model_eci;
   }
   m.dBdt_body_Tps = in.dBdt_body_Tps;
-  last_ = m;
   return law_->command(m);
 }
 

@@ -322,6 +322,7 @@ Result run(const Scenario& sc, const control::Controller& controller, SampleSink
   Eigen::Vector3d m_end = Eigen::Vector3d::Zero();
   auto coil_moment_now = [&]() -> Eigen::Vector3d { return t == m_end_t ? m_end : drive->moment(t); };
   SensedTruth last_truth;  // at the last cycle, for the estimate's record
+  control::FlightReadings readings;  // a cycle's
   auto handle_event = [&](FlightCycle::Kind kind) {
     if (kind == FlightCycle::off) {
       drive->switch_to(t, Eigen::Vector3d::Zero(), coil_moment_now());
@@ -332,8 +333,9 @@ Result run(const Scenario& sc, const control::Controller& controller, SampleSink
     control::Measurement truth;
     plant.measurement(t, x, truth);
     const Quaternion q_bi = Quaternion(x[0], x[1], x[2], x[3]).normalized();
-    control::FlightReadings in;
-    control::AttitudeReadings& rd = in.sensors;
+    // (one object for the run: each cycle sets what it reads)
+    control::AttitudeReadings& rd = readings.sensors;
+    rd.first.reset();
     rd.t_s = t;
     rd.r_eci_m = Eigen::Vector3d(x[7], x[8], x[9]);  // a GPS receiver's
     rd.v_eci_mps = Eigen::Vector3d(x[10], x[11], x[12]);
@@ -341,10 +343,10 @@ Result run(const Scenario& sc, const control::Controller& controller, SampleSink
     rd.B_body_T = magnetometer ? magnetometer->read(t, truth.B_body_T, m_coils) : truth.B_body_T;
     B_read = rd.B_body_T;
     B_read_error = rd.B_body_T - truth.B_body_T;
-    // a flight software without a field model of its own compares the magnetometer with a
-    // perfect model's field
-    rd.B_ref_eci_T = q_bi.matrix().transpose() * truth.B_body_T;
-    in.dBdt_body_Tps = truth.dBdt_body_Tps;
+    // a filter without a field model of its own compares the magnetometer with a perfect
+    // model's field
+    if (attitude_sensors && !sc.hardware.flight_field) rd.B_ref_eci_T = q_bi.matrix().transpose() * truth.B_body_T;
+    readings.dBdt_body_Tps = truth.dBdt_body_Tps;
     if (attitude_sensors) {
       attitude_sensors->read({t, q_bi, truth.w_bi_radps, rd.r_eci_m}, rd);
       if (!fc->estimator()->started()) {
@@ -355,12 +357,12 @@ Result run(const Scenario& sc, const control::Controller& controller, SampleSink
       }
       last_truth = {t, q_bi, truth.w_bi_radps, rd.r_eci_m};
     } else {
-      in.attitude = control::FlightReadings::Attitude{truth.q_bo, q_bi, truth.w_bo_radps, truth.w_bi_radps};
+      readings.attitude = control::FlightReadings::Attitude{truth.q_bo, q_bi, truth.w_bo_radps, truth.w_bi_radps};
     }
     // the flight computer's side
     Eigen::Vector3d cmd;
     try {
-      cmd = fc->cycle(in);
+      cmd = fc->cycle(readings);
     } catch (const Error& e) {  // say where in the run, and what the law read
       throw Error("the law's sample at t = " + format_number(t, 10) + " s (the field it read: " +
                   format_number(rd.B_body_T.norm() * 1e9, 6) + " nT" +
@@ -368,7 +370,7 @@ Result run(const Scenario& sc, const control::Controller& controller, SampleSink
     }
     drive->switch_to(t, drive->target(limited ? control::apply_limits(cmd, sc.spacecraft.limits) : cmd), m_coils);
     fc->applied(drive->target());
-    if (observer != nullptr) observer->cycle(in, cmd, drive->target());
+    if (observer != nullptr) observer->cycle(readings, cmd, drive->target());
     plant.set_command(cmd, drive->target());
     plant.hold_applied(drive->target());
     period_target = drive->target();

@@ -101,7 +101,6 @@ struct AttitudeReadings {
   Eigen::Vector3d v_eci_mps = Eigen::Vector3d::Zero();
   Eigen::Vector3d B_body_T = Eigen::Vector3d::Zero();      // the magnetometer's reading
   Eigen::Vector3d B_ref_eci_T = Eigen::Vector3d::Zero();   // the reference field at r_eci_m
-  std::optional<Eigen::Vector3d> B_model_eci_T;            // the flight model's field, if any (for the law)
   std::optional<Eigen::Vector3d> gyro_w_bi_radps;          // the gyro's reading
   std::optional<std::vector<double>> sun_sensor_currents;  // the Sun sensors' (one per detector)
   std::optional<CameraReading> camera;                     // the camera's
@@ -118,7 +117,10 @@ class AttitudeEstimator {
   AttitudeEstimator(const EstimatorSpec& spec, const EstimatorModel& model);
 
   // One cycle (above) at in.t_s (after the last): the law's measurement from the estimate.
-  Measurement cycle(const AttitudeReadings& in);
+  // B_model_eci_T: the flight software's own field model at r_eci_m, where it has one; it is
+  // then the reference of the magnetometer's update (in place of in.B_ref_eci_T) and the law's
+  // mapping field (Measurement::B_model_body_T).
+  Measurement cycle(const AttitudeReadings& in, const std::optional<Eigen::Vector3d>& B_model_eci_T = std::nullopt);
   // The moment the torquers apply from this cycle on: the gyro-less model's torque over the
   // next period.
   void applied(const Eigen::Vector3d& m_Am2) { m_last_ = m_Am2; }

@@ -66,14 +66,11 @@ class FlightComputer {
   [[nodiscard]] Controller& law() { return *law_; }
   [[nodiscard]] const Controller& law() const { return *law_; }
   [[nodiscard]] const AttitudeEstimator* estimator() const { return estimator_ ? &*estimator_ : nullptr; }
-  // The measurement the law was last given (telemetry)
-  [[nodiscard]] const Measurement& last_measurement() const { return last_; }
 
  private:
   std::unique_ptr<Controller> law_;
   std::optional<FlightFieldModel> field_;
   std::optional<AttitudeEstimator> estimator_;
-  Measurement last_;
 };
 
 }  // namespace magadcs::control
