@@ -111,6 +111,17 @@ std::optional<YAML::Node> node_at(const YAML::Node& n, const std::string& path) 
   rd.fail(root, v.keys.front(), v.message);
 }
 
+// A quaternion [q1, q2, q3, q4] of components up to 1e6, not zero, normalised.
+Quaternion unit_quaternion(const Reader& rd, const YAML::Node& n, const std::string& path) {
+  const Eigen::Vector4d q = rd.vector(n, path, 4);
+  if (q.cwiseAbs().maxCoeff() > 1e6)
+    rd.fail(n, path,
+            "a component of " + format_number(q.cwiseAbs().maxCoeff(), 6) +
+                ": give a unit quaternion [q1, q2, q3, q4] (it is normalised; components up to 1e6)");
+  if (!(q.norm() > 1e-12)) rd.fail(n, path, "the quaternion is zero");
+  return Quaternion(q).normalized();
+}
+
 // What every section's reader is given.
 struct Context {
   const Reader& rd;
@@ -323,28 +334,14 @@ void read_attitude(const Context& cx, ScenarioConfig& out) {
   if (a.IsDefined()) {
     rd.keys(a, "attitude", {"q_bo", "w_radps", "w_degps", "w_frame", "target_q_bo"});
     if (a["target_q_bo"].IsDefined()) {
-      const Eigen::Vector4d q = rd.vector(a["target_q_bo"], "attitude.target_q_bo", 4);
-      if (q.cwiseAbs().maxCoeff() > 1e6)
-        rd.fail(a["target_q_bo"], "attitude.target_q_bo",
-                "a component of " + format_number(q.cwiseAbs().maxCoeff(), 6) +
-                    ": give a unit quaternion [q1, q2, q3, q4] (it is normalised; components up to 1e6)");
-      if (!(q.norm() > 1e-12)) rd.fail(a["target_q_bo"], "attitude.target_q_bo", "the quaternion is zero");
-      sc.q_bo_target = Quaternion(q).normalized();
+      sc.q_bo_target = unit_quaternion(rd, a["target_q_bo"], "attitude.target_q_bo");
       try {
         (void)sim::equilibrium(sc);
       } catch (const Error& e) {
         rd.fail(a["target_q_bo"], "attitude.target_q_bo", e.what());
       }
     }
-    if (a["q_bo"].IsDefined()) {
-      const Eigen::Vector4d q = rd.vector(a["q_bo"], "attitude.q_bo", 4);
-      if (q.cwiseAbs().maxCoeff() > 1e6)
-        rd.fail(a["q_bo"], "attitude.q_bo",
-                "a component of " + format_number(q.cwiseAbs().maxCoeff(), 6) +
-                    ": give a unit quaternion [q1, q2, q3, q4] (it is normalised; components up to 1e6)");
-      if (!(q.norm() > 1e-12)) rd.fail(a["q_bo"], "attitude.q_bo", "the quaternion is zero");
-      sc.q_bo0 = Quaternion(q).normalized();
-    }
+    if (a["q_bo"].IsDefined()) sc.q_bo0 = unit_quaternion(rd, a["q_bo"], "attitude.q_bo");
     if (a["w_radps"].IsDefined() && a["w_degps"].IsDefined()) {
       rd.fail(a["w_degps"], "attitude.w_degps", "give the initial rate once, as w_radps or w_degps");
     }
