@@ -9,6 +9,9 @@
 # and it is weak against the drag at 420 km: the run detumbles in under an orbit but does not
 # settle to 5 deg within 12 orbits (README, "Detumbling to nadir pointing through the flight
 # hardware").
+# Today (magadcs simulate, seed as below): B-dot detumbles it in 0.86 h; the LQR does not yet capture it: it ends
+# 82.7 deg off after 12 orbits (a capture law is missing: docs/hardware_loop.md
+# section 8). The example shows the detumble and the hand-over; pointing is the open work.
 name: cubesat-1u-detumble
 epoch: 2026-03-01T00:00:00
 seed: 1

@@ -5,6 +5,9 @@
 # 0.1 s blanking window, the magnetometer read, then the PWM duty applied for 80 % of the rest
 # of the second. Drag (Harris-Priester, F10.7 = 150 sfu), solar radiation pressure, eclipses
 # and a residual dipole act throughout, in a 600 km near-polar orbit.
+# Today (magadcs simulate, seed as below): B-dot detumbles it in 2.9 h; the LQR does not yet capture it: it ends
+# 25.6 deg off after 12 orbits (a capture law is missing: docs/hardware_loop.md
+# section 8). The example shows the detumble and the hand-over; pointing is the open work.
 name: cubesat-3u-detumble
 epoch: 2026-03-01T00:00:00
 seed: 2026
