@@ -66,6 +66,7 @@ add_library(magadcs
   design/robustness.cpp
   design/tune.cpp
   design/detumble.cpp
+  design/capture.cpp
   design/scenario_optimize.cpp
   design/dispersion.cpp
   design/campaign_stats.cpp

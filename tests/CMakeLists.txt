@@ -29,12 +29,14 @@ add_executable(magadcs_tests
   sim/test_tle_orbit.cpp
   sim/test_estimator.cpp
   sim/test_flight_computer.cpp
+  sim/test_capture_examples.cpp
   io/test_scenario.cpp
   io/test_results.cpp
   io/test_scenario_hardware.cpp
   io/test_campaign_json.cpp
   io/test_campaign_report.cpp
   control/test_control.cpp
+  control/test_capture.cpp
   control/test_riccati.cpp
   control/test_periodic_riccati.cpp
   control/test_linear_model.cpp

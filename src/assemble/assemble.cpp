@@ -1,12 +1,15 @@
 #include "magadcs/assemble/assemble.hpp"
 
+#include <cmath>
 #include <utility>
 
 #include "magadcs/control/bdot.hpp"
 #include "magadcs/control/modes.hpp"
+#include "magadcs/design/capture.hpp"
 #include "magadcs/design/design.hpp"
 #include "magadcs/design/detumble.hpp"
 #include "magadcs/error.hpp"
+#include "magadcs/orbit/elements.hpp"
 #include "magadcs/sim/simulator.hpp"
 
 namespace magadcs::assemble {
@@ -46,6 +49,29 @@ control::BdotSpec bdot_law(const io::ScenarioConfig& c) {
   return b;
 }
 
+// The capture law of modes.capture: the scaled P-D (design/capture.hpp) or the file's P-D, at the
+// manager's period, about the pointing law's equilibrium.
+std::unique_ptr<control::Controller> capture_law(const io::ScenarioConfig& c) {
+  const io::CaptureConfig& cc = *c.laws.capture;
+  try {
+    control::DesignSpec spec = cc.pd;
+    if (cc.kind == io::CaptureConfig::Kind::scaled_pd) {
+      const double a = orbit::to_elements(c.scenario.orbit0, c.scenario.mu).a_m;
+      const control::CaptureGains g = control::scaled_pd_gains(
+          c.scenario.spacecraft.inertia, std::sqrt(c.scenario.mu / (a * a * a)),
+          cc.bandwidth_mean_motions.value_or(control::kCaptureBandwidth), cc.damping.value_or(control::kCaptureDamping));
+      spec.kind = control::LawKind::pd;
+      spec.law = control::MomentLaw::projection;
+      spec.Kp = g.kp_Nm_per_rad * Eigen::Matrix3d::Identity();
+      spec.Kd = g.kd_Nms_per_rad * Eigen::Matrix3d::Identity();
+    }
+    spec.sample_period_s = c.laws.switching->sample_period_s;
+    return control::make_controller(spec, control::Mat36::Zero(), sim::equilibrium(c.scenario));
+  } catch (const Error& e) {
+    throw Error(cc.at + ": " + e.what());
+  }
+}
+
 }  // namespace
 
 std::unique_ptr<control::Controller> flight_law(const io::ScenarioConfig& c) {
@@ -56,9 +82,13 @@ std::unique_ptr<control::Controller> flight_law(const io::ScenarioConfig& c) {
       return std::make_unique<control::BdotController>(bdot_law(c));
     case io::LawConfig::Kind::modes: {
       const control::BdotSpec b = bdot_law(c);
-      return std::make_unique<control::ModeManager>(
-          std::make_unique<control::BdotController>(b), linear_law(c), *c.laws.switching,
-          c.laws.start_pointing ? control::ModeManager::pointing : control::ModeManager::detumble);
+      if (!c.laws.capture)
+        return std::make_unique<control::ModeManager>(std::make_unique<control::BdotController>(b), linear_law(c),
+                                                      *c.laws.switching, c.laws.start);
+      control::ModeSwitching sw = *c.laws.switching;
+      sw.target_q_bo = sim::equilibrium(c.scenario).q_bo;  // the pointing law's (and the capture law's)
+      return std::make_unique<control::ModeManager>(std::make_unique<control::BdotController>(b), capture_law(c),
+                                                    linear_law(c), sw, c.laws.start);
     }
   }
   throw Error("assemble: unknown law kind");

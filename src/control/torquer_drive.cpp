@@ -1,6 +1,7 @@
 // The torquers' drive. See torquer_drive.hpp.
 #include "magadcs/control/torquer_drive.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -68,6 +69,19 @@ Eigen::Vector3d TorquerDrive::target(const Eigen::Vector3d& m) const {
   Eigen::Vector3d t;
   const double n = spec_.pwm_levels;
   for (int i = 0; i < 3; ++i) t[i] = max_[i] * (std::nearbyint(m[i] / max_[i] * n) / n);
+  return t;
+}
+
+Eigen::Vector3d TorquerDrive::quantise(const Eigen::Vector3d& m) {
+  if (spec_.pwm_levels == 0 || spec_.quantisation == Quantisation::nearest) return target(m);
+  Eigen::Vector3d t;
+  const double n = spec_.pwm_levels;
+  for (int i = 0; i < 3; ++i) {
+    const double step = max_[i] / n;
+    const double v = m[i] + residual_[i];
+    t[i] = std::clamp(step * std::nearbyint(v / step), -max_[i], max_[i]);
+    residual_[i] = std::clamp(v - t[i], -0.5 * step, 0.5 * step);  // no wind-up at full scale
+  }
   return t;
 }
 

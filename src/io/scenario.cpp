@@ -366,7 +366,8 @@ void read_linear_law(const Context& cx, ScenarioConfig& out) {
       rd.fail(root["controller"], "controller",
               "modes are given: the laws are modes.detumble and modes.pointing");
     rd.keys(modes, "modes",
-            {"detumble", "pointing", "to_pointing", "to_detumble", "rate", "start", "sample_period_s"});
+            {"detumble", "capture", "pointing", "to_capture", "to_pointing", "back_to_capture", "to_detumble",
+             "max_mode_changes", "rate", "start", "sample_period_s"});
     const YAML::Node pt = rd.required(modes, "modes", "pointing");
     if (pt.IsMap() && pt["sample_period_s"].IsDefined())
       rd.fail(pt["sample_period_s"], "modes.pointing.sample_period_s",

@@ -348,7 +348,8 @@ sim::Hardware read_hardware(const Reader& rd, const YAML::Node& n, const sim::Sc
     const std::string P = "hardware.torquers";
     rd.keys(
         t, P,
-        {"time_constant_s", "pwm_levels", "duty", "blanking_s", "drive", "resistance_ohm", "turns_area_m2"});
+        {"time_constant_s", "pwm_levels", "quantisation", "duty", "blanking_s", "drive", "resistance_ohm",
+         "turns_area_m2"});
     control::TorquerSpec spec;
     if (t["time_constant_s"].IsDefined())
       spec.time_constant_s =
@@ -358,6 +359,14 @@ sim::Hardware read_hardware(const Reader& rd, const YAML::Node& n, const sim::Sc
       if (!(l >= 0 && l <= (1 << 20) && l == std::floor(l)))
         rd.fail(t["pwm_levels"], P + ".pwm_levels", "must be a whole number 0..1048576 (0: not quantised)");
       spec.pwm_levels = static_cast<int>(l);
+    }
+    if (t["quantisation"].IsDefined()) {
+      if (rd.choice(t["quantisation"], P + ".quantisation", {"nearest", "error_feedback"}) == "error_feedback")
+        spec.quantisation = control::Quantisation::error_feedback;
+      if (spec.pwm_levels == 0)
+        rd.fail(t["quantisation"], P + ".quantisation",
+                "quantises the PWM's duty steps: give hardware.torquers.pwm_levels (without it the moment is not "
+                "quantised)");
     }
     if (t["duty"].IsDefined()) {
       spec.duty = rd.number(t["duty"], P + ".duty");

@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <initializer_list>
 #include <optional>
@@ -202,16 +203,64 @@ control::BdotSpec read_bdot(const Reader& rd, const YAML::Node& n, const std::st
   return spec;
 }
 
+// The rate of the change out of detumble: modes.to_pointing (two modes) or modes.to_capture.
+void read_rate_exit(const Reader& rd, const YAML::Node& n, const std::string& key, control::ModeSwitching& sw) {
+  const std::string P = "modes." + key;
+  const YAML::Node tp = rd.required(n, "modes", key);
+  rd.keys(tp, P, {"below_degps", "hold_s"});
+  sw.to_pointing_below_radps = rd.positive(rd.required(tp, P, "below_degps"), P + ".below_degps") * kDeg;
+  if (tp["hold_s"].IsDefined()) sw.hold_s = non_negative(rd, tp["hold_s"], P + ".hold_s", "a hold time");
+}
+
+// capture -> pointing (modes.to_pointing with an angle), pointing -> capture
+// (modes.back_to_capture) and the bound on changes (modes.max_mode_changes).
+void read_capture_switching(const Reader& rd, const YAML::Node& n, control::ModeSwitching& sw) {
+  const std::string P = "modes.to_pointing";
+  const YAML::Node tp = rd.required(n, "modes", "to_pointing");
+  rd.keys(tp, P, {"below_deg", "below_degps", "hold_s"});
+  const YAML::Node below = rd.required(tp, P, "below_deg");
+  const double below_deg = rd.positive(below, P + ".below_deg");
+  if (!(below_deg < 180.0)) rd.fail(below, P + ".below_deg", "an attitude error: must be below 180");
+  sw.capture_to_pointing_below_rad = below_deg * kDeg;
+  if (tp["hold_s"].IsDefined()) sw.capture_hold_s = non_negative(rd, tp["hold_s"], P + ".hold_s", "a hold time");
+  if (tp["below_degps"].IsDefined()) {
+    sw.capture_below_radps = rd.positive(tp["below_degps"], P + ".below_degps") * kDeg;
+    if (!(sw.capture_below_radps < sw.to_detumble_above_radps))
+      rd.fail(tp["below_degps"], P + ".below_degps",
+              "must be below modes.to_detumble.above_degps (a rate above it sends the spacecraft to detumble)");
+  }
+  // the default hysteresis: twice the angle to pointing
+  sw.pointing_to_capture_above_rad = std::min(2.0 * sw.capture_to_pointing_below_rad, 180.0 * kDeg);
+  if (n["back_to_capture"].IsDefined()) {
+    const YAML::Node bc = n["back_to_capture"];
+    rd.keys(bc, "modes.back_to_capture", {"above_deg"});
+    const YAML::Node above = rd.required(bc, "modes.back_to_capture", "above_deg");
+    const double above_deg = rd.positive(above, "modes.back_to_capture.above_deg");
+    if (!(above_deg > below_deg && above_deg <= 180.0))
+      rd.fail(above, "modes.back_to_capture.above_deg",
+              "must be above modes.to_pointing.below_deg (" + format_number(below_deg, 6) +
+                  "; the gap is the hysteresis between capture and pointing) and at most 180");
+    sw.pointing_to_capture_above_rad = above_deg * kDeg;
+  }
+  sw.max_changes = control::kDefaultMaxModeChanges;
+  if (n["max_mode_changes"].IsDefined()) {
+    const double k = rd.number(n["max_mode_changes"], "modes.max_mode_changes");
+    if (!(k >= 2 && k <= 1e6 && k == std::floor(k)))
+      rd.fail(n["max_mode_changes"], "modes.max_mode_changes",
+              "must be a whole number 2..1000000 (detumble -> capture -> pointing is two changes)");
+    sw.max_changes = static_cast<int>(k);
+  }
+}
+
 control::ModeSwitching read_switching(const Reader& rd, const YAML::Node& n) {
   control::ModeSwitching sw;
+  const bool capture = n["capture"].IsDefined();
+  if (!capture)
+    for (const char* k : {"to_capture", "back_to_capture", "max_mode_changes"})
+      if (n[k].IsDefined()) rd.fail(n[k], std::string("modes.") + k, "used with modes.capture only");
   sw.sample_period_s = rd.positive(rd.required(n, "modes", "sample_period_s"), "modes.sample_period_s");
-  const YAML::Node tp = rd.required(n, "modes", "to_pointing");
-  rd.keys(tp, "modes.to_pointing", {"below_degps", "hold_s"});
-  sw.to_pointing_below_radps =
-      rd.positive(rd.required(tp, "modes.to_pointing", "below_degps"), "modes.to_pointing.below_degps") *
-      kDeg;
-  if (tp["hold_s"].IsDefined())
-    sw.hold_s = non_negative(rd, tp["hold_s"], "modes.to_pointing.hold_s", "a hold time");
+  const std::string exit_key = capture ? "to_capture" : "to_pointing";
+  read_rate_exit(rd, n, exit_key, sw);
   const YAML::Node td = rd.required(n, "modes", "to_detumble");
   rd.keys(td, "modes.to_detumble", {"above_degps"});
   sw.to_detumble_above_radps =
@@ -219,12 +268,38 @@ control::ModeSwitching read_switching(const Reader& rd, const YAML::Node& n) {
       kDeg;
   if (!(sw.to_detumble_above_radps > sw.to_pointing_below_radps))
     rd.fail(td["above_degps"], "modes.to_detumble.above_degps",
-            "must be above modes.to_pointing.below_degps: the gap between the two is the hysteresis that "
-            "keeps the "
-            "modes from chattering");
+            "must be above modes." + exit_key +
+                ".below_degps: the gap between the two is the hysteresis that keeps the modes from chattering");
+  if (capture) read_capture_switching(rd, n, sw);
   if (n["rate"].IsDefined())
     sw.inertial_rate = rd.choice(n["rate"], "modes.rate", {"body_orbit", "body_inertial"}) == "body_inertial";
   return sw;
+}
+
+// modes.capture: the scaled P-D (its gains designed by the assembly) or a P-D as given.
+CaptureConfig read_capture(const Reader& rd, const YAML::Node& n) {
+  const std::string P = "modes.capture";
+  CaptureConfig c;
+  c.at = rd.where(n, P);
+  if (!n.IsMap()) rd.fail(n, P, "expected a mapping (type: scaled_pd, or type: pd with Kp and Kd)");
+  const std::string type = rd.choice(rd.required(n, P, "type"), P + ".type", {"scaled_pd", "pd"});
+  if (type == "scaled_pd") {
+    rd.keys(n, P, {"type", "bandwidth_mean_motions", "damping"});
+    if (n["bandwidth_mean_motions"].IsDefined()) {
+      const double b = rd.positive(n["bandwidth_mean_motions"], P + ".bandwidth_mean_motions");
+      if (!(b <= 100.0))
+        rd.fail(n["bandwidth_mean_motions"], P + ".bandwidth_mean_motions",
+                "must be at most 100 (the averaging the law rests on wants a loop slow against the orbit: 2 "
+                "is the default)");
+      c.bandwidth_mean_motions = b;
+    }
+    if (n["damping"].IsDefined()) c.damping = rd.positive(n["damping"], P + ".damping");
+    return c;
+  }
+  c.kind = CaptureConfig::Kind::pd;
+  rd.keys(n, P, {"type", "law", "Kp", "Kd"});
+  c.pd = read_controller(rd, n, P);
+  return c;
 }
 
 }  // namespace
@@ -258,11 +333,18 @@ void read_laws(const Reader& rd, const YAML::Node& root, ScenarioConfig& out) {
   if (modes.IsDefined()) {
     laws.kind = LawConfig::Kind::modes;
     laws.switching = read_switching(rd, modes);
+    if (modes["capture"].IsDefined()) laws.capture = read_capture(rd, modes["capture"]);
     laws.bdot = read_bdot(rd, rd.required(modes, "modes", "detumble"), "modes.detumble", sc, true,
                           laws.bdot_formula_gain_at);
     laws.bdot->sample_period_s = laws.switching->sample_period_s;
-    laws.start_pointing = modes["start"].IsDefined() &&
-                          rd.choice(modes["start"], "modes.start", {"detumble", "pointing"}) == "pointing";
+    if (modes["start"].IsDefined()) {
+      const std::string st =
+          laws.capture ? rd.choice(modes["start"], "modes.start", {"detumble", "capture", "pointing"})
+                       : rd.choice(modes["start"], "modes.start", {"detumble", "pointing"});
+      laws.start = st == "pointing"  ? control::ModeManager::pointing
+                   : st == "capture" ? control::ModeManager::capture
+                                     : control::ModeManager::detumble;
+    }
     laws.sample_period_s = laws.switching->sample_period_s;
   } else if (has_type(ctl, {"bdot"})) {
     laws.kind = LawConfig::Kind::bdot;

@@ -368,7 +368,7 @@ Result run(const Scenario& sc, const control::Controller& controller, SampleSink
                   format_number(rd.B_body_T.norm() * 1e9, 6) + " nT" +
                   (magnetometer ? ", from the magnetometer, hardware.magnetometer" : "") + "): " + e.what());
     }
-    drive->switch_to(t, drive->target(limited ? control::apply_limits(cmd, sc.spacecraft.limits) : cmd), m_coils);
+    drive->switch_to(t, drive->quantise(limited ? control::apply_limits(cmd, sc.spacecraft.limits) : cmd), m_coils);
     fc->applied(drive->target());
     if (observer != nullptr) observer->cycle(readings, cmd, drive->target());
     plant.set_command(cmd, drive->target());
@@ -377,7 +377,8 @@ Result run(const Scenario& sc, const control::Controller& controller, SampleSink
     if (drive->spec().has_power()) period_drive.emplace(*drive), period_start = t;  // its power: at a record
     if (law->mode() != mode) {
       sum.mode_changes.push_back({t, mode, law->mode()});
-      if (law->mode() == 1 && sum.modes.size() == 2 && sum.modes[1] == "pointing" && !sum.detumble_time_s)
+      // detumbled: the first change out of a mode manager's detumble (into pointing or capture)
+      if (mode == 0 && sum.modes.size() >= 2 && sum.modes[0] == "detumble" && !sum.detumble_time_s)
         sum.detumble_time_s = t;
       mode = law->mode();
     }

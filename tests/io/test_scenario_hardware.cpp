@@ -7,9 +7,12 @@
 #include "io/scenario_error.hpp"
 #include "magadcs/control/bdot.hpp"
 #include "magadcs/control/modes.hpp"
+#include "magadcs/control/pd.hpp"
+#include "magadcs/design/capture.hpp"
 #include "magadcs/design/detumble.hpp"
 #include "magadcs/assemble/assemble.hpp"
 #include "magadcs/io/scenario.hpp"
+#include "magadcs/orbit/elements.hpp"
 #include "support.hpp"
 
 namespace magadcs::io {
@@ -185,6 +188,81 @@ TEST(ScenarioHardware, ALawWithoutATypeIsRefusedAtItsKey) {
   ctl.replace(ctl.find(modes), modes.size(),
               "controller: {Kp: [1.0e-4, 1.0e-4, 1.0e-4], Kd: [5.0e-3, 5.0e-3, 5.0e-3], sample_period_s: 1.0}\n");
   expect_scenario_error(ctl, 28, "controller.type", "required key is missing");
+}
+
+// modes with a capture law (docs/scenario.md, "modes"): the keys, the designed gains and each
+// kind of bad input at its line.
+std::string with_capture(const std::string& text = kGood) {
+  return test::replace_first(text, "  to_pointing: {below_degps: 0.5, hold_s: 300}\n",
+                             "  to_capture: {below_degps: 0.5, hold_s: 300}\n"   // line 32
+                             "  capture: {type: scaled_pd}\n"                    // 33
+                             "  to_pointing: {below_deg: 10, hold_s: 600}\n"     // 34
+                             "  back_to_capture: {above_deg: 30}\n");            // 35
+}
+
+TEST(ScenarioHardware, CaptureKeysAndTheDesignedGains) {
+  const LoadedScenario ls = parse_scenario(with_capture(), "s.yaml");
+  const auto* mm = dynamic_cast<const control::ModeManager*>(ls.controller.get());
+  ASSERT_NE(mm, nullptr);
+  ASSERT_TRUE(mm->has_capture());
+  const control::ModeSwitching& sw = mm->switching();
+  EXPECT_DOUBLE_EQ(sw.to_pointing_below_radps, 0.5 * kDeg);
+  EXPECT_DOUBLE_EQ(sw.hold_s, 300.0);
+  EXPECT_DOUBLE_EQ(sw.capture_to_pointing_below_rad, 10.0 * kDeg);
+  EXPECT_DOUBLE_EQ(sw.capture_hold_s, 600.0);
+  EXPECT_DOUBLE_EQ(sw.pointing_to_capture_above_rad, 30.0 * kDeg);
+  EXPECT_EQ(sw.max_changes, control::kDefaultMaxModeChanges);
+  EXPECT_EQ(mm->mode_names().size(), 3u);
+  // the capture law: the scaled P-D of the inertia's largest moment at the orbit's mean motion
+  const auto* pd = mm->law(control::ModeManager::capture).pd_form();
+  ASSERT_NE(pd, nullptr);
+  const double a = 6878.137e3, n = std::sqrt(ls.scenario.mu / (a * a * a));
+  const control::CaptureGains g = control::scaled_pd_gains(ls.scenario.spacecraft.inertia, n);
+  EXPECT_NEAR(g.J_max_kgm2, 0.0018, 1e-15);
+  EXPECT_NEAR(pd->Kp(0, 0), g.kp_Nm_per_rad, 1e-9 * g.kp_Nm_per_rad);  // a from the elements: 1e-9
+  EXPECT_NEAR(pd->Kd(2, 2), g.kd_Nms_per_rad, 1e-9 * g.kd_Nms_per_rad);
+  EXPECT_EQ(pd->Kp(0, 1), 0.0);
+  EXPECT_EQ(pd->law, control::MomentLaw::projection);
+  // an explicit P-D, the bound and the start
+  const LoadedScenario l2 = parse_scenario(
+      test::replace_first(with_capture(), "  capture: {type: scaled_pd}\n",
+                          "  capture: {type: pd, law: projection, Kp: [1.0e-7, 1.0e-7, 1.0e-7], Kd: [1.0e-4, 1.0e-4, "
+                          "1.0e-4]}\n  max_mode_changes: 4\n  start: capture\n"),
+      "s.yaml");
+  const auto* m2 = dynamic_cast<const control::ModeManager*>(l2.controller.get());
+  ASSERT_NE(m2, nullptr);
+  EXPECT_EQ(m2->switching().max_changes, 4);
+  EXPECT_EQ(m2->mode(), control::ModeManager::capture);
+  EXPECT_DOUBLE_EQ(m2->law(control::ModeManager::capture).pd_form()->Kd(1, 1), 1.0e-4);
+}
+
+TEST(ScenarioHardware, CaptureBadInputNamesTheKey) {
+  const std::string c = with_capture();
+  expect_scenario_error(test::replace_first(kGood, "  to_detumble:", "  to_capture: {below_degps: 0.5}\n  to_detumble:"), 33,
+                        "modes.to_capture", "used with modes.capture only");
+  expect_scenario_error(test::replace_first(c, "{above_deg: 30}", "{above_deg: 5}"), 35,
+                        "modes.back_to_capture.above_deg", "must be above modes.to_pointing.below_deg");
+  expect_scenario_error(test::replace_first(c, "{below_deg: 10,", "{below_deg: 180,"), 34,
+                        "modes.to_pointing.below_deg", "must be below 180");
+  expect_scenario_error(test::replace_first(c, "{below_deg: 10, hold_s: 600}", "{below_degps: 0.5, hold_s: 600}"), 34,
+                        "modes.to_pointing.below_deg", "required key is missing");
+  expect_scenario_error(test::replace_first(c, "{below_deg: 10,", "{below_deg: 10, below_degps: 3.0,"), 34,
+                        "modes.to_pointing.below_degps", "must be below modes.to_detumble.above_degps");
+  expect_scenario_error(test::replace_first(c, "type: scaled_pd", "type: bdot"), 33, "modes.capture.type", "scaled_pd");
+  expect_scenario_error(test::replace_first(c, "type: scaled_pd", "type: scaled_pd, bandwidth_mean_motions: 0"), 33,
+                        "modes.capture.bandwidth_mean_motions", "positive");
+  expect_scenario_error(test::replace_first(c, "type: scaled_pd", "type: scaled_pd, Kp: 1"), 33, "modes.capture", "Kp");
+  expect_scenario_error(test::replace_first(c, "  back_to_capture:", "  max_mode_changes: 1\n  back_to_capture:"), 35,
+                        "modes.max_mode_changes", "2..1000000");
+  expect_scenario_error(test::replace_first(kGood, "  to_detumble:", "  start: capture\n  to_detumble:"), 33, "modes.start",
+                        "capture");
+  // the torquers' error feedback needs duty steps to feed back
+  expect_scenario_error(test::replace_first(kGood, "    pwm_levels: 255\n", "    quantisation: error_feedback\n"), 22,
+                        "hardware.torquers.quantisation", "give hardware.torquers.pwm_levels");
+  const LoadedScenario ok =
+      parse_scenario(test::replace_first(kGood, "    pwm_levels: 255\n", "    pwm_levels: 255\n    quantisation: error_feedback\n"),
+                     "s.yaml");
+  EXPECT_EQ(ok.scenario.hardware.torquers->quantisation, control::Quantisation::error_feedback);
 }
 
 // An orbit the reader accepted and the run's checks could not use: the period of a hyperbolic or

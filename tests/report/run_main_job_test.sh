@@ -25,7 +25,7 @@ if [ "$what" = ok ]; then
 fi
 
 # the flight hardware loop, end to end: a 3U CubeSat's tip-off through B-dot, the mode manager
-# and LQR (examples/cubesat_3u_detumble.yaml); the report carries the operator's plots, which
+# capture and P-D pointing (examples/cubesat_3u_detumble.yaml); the report carries the operator's plots, which
 # check_report.py checks against the run's own history and summary
 if [ "$what" = hardware ]; then
   "$magadcs" run "$src/examples/cubesat_3u_detumble.yaml" -o "$tmp/hw" >"$tmp/out.txt" 2>"$tmp/err.txt" ||

@@ -87,7 +87,7 @@ TEST(FlightComputer, CommandsFollowFromTheReadingsAlone) {
   check_scenario("examples/hokiesat_determination.yaml", 3000.0, true);
   // the gyro-less MEKF (its model's rate from the moment applied) on the CubeSat's suite
   check_scenario("examples/cubesat_determination.yaml", 3000.0, true, true);
-  // no filter: the mode manager (B-dot, then LQR) on a noisy, biased magnetometer with PWM
+  // no filter: the mode manager (B-dot, capture, P-D) on a noisy, biased magnetometer with PWM
   check_scenario("examples/cubesat_3u_detumble.yaml", 3000.0, false);
 }
 

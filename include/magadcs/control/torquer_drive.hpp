@@ -30,6 +30,11 @@
 namespace magadcs::control {
 
 enum class DriveKind { linear, pwm };
+// How a moment becomes a whole number of duty steps: the nearest step, or the nearest step of
+// the moment plus the residual the earlier cycles left (error feedback: a first-order
+// sigma-delta modulator, so that over cycles the mean moment is the mean command, not the
+// command rounded; a demand under half a step is not lost in a dead zone).
+enum class Quantisation { nearest, error_feedback };
 
 struct TorquerSpec {
   Eigen::Vector3d time_constant_s = Eigen::Vector3d::Zero();  // tau = L / R per axis; 0: a step
@@ -37,6 +42,7 @@ struct TorquerSpec {
   double duty = 1.0;         // d: fraction of T - t_b the coils may be on, (0, 1]
   double blanking_s = 0.0;   // t_b: coils off at the start of each period
   DriveKind drive = DriveKind::pwm;
+  Quantisation quantisation = Quantisation::nearest;  // with pwm_levels > 0
   Eigen::Vector3d resistance_ohm = Eigen::Vector3d::Zero();  // R per axis; 0: no power figure
   Eigen::Vector3d turns_area_m2 = Eigen::Vector3d::Zero();   // N A_c per axis [A m^2 per A]
 
@@ -58,8 +64,12 @@ class TorquerDrive {
  public:
   TorquerDrive(const TorquerSpec& spec, const MomentLimits& limits);
 
-  // The target for a moment already within the limits: quantised to the PWM's duty steps.
+  // The target for a moment already within the limits: quantised to the PWM's duty steps
+  // (the nearest step; no residual is kept).
   [[nodiscard]] Eigen::Vector3d target(const Eigen::Vector3d& m_limited_Am2) const;
+  // The same as the cycle's quantisation: with Quantisation::error_feedback the residual of the
+  // earlier cycles is added first and the new residual kept (within half a step per axis).
+  Eigen::Vector3d quantise(const Eigen::Vector3d& m_limited_Am2);
   // From t on the coils head for target (the moment stays continuous through the switch).
   void switch_to(double t_s, const Eigen::Vector3d& target_Am2);
   // The same where the moment at t is known (moment(t), e.g. an Interval's m_end).
@@ -101,6 +111,7 @@ class TorquerDrive {
   double t_switch_ = 0.0;
   Eigen::Vector3d m_switch_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d target_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d residual_ = Eigen::Vector3d::Zero();  // error feedback's carry [A m^2]
 };
 
 }  // namespace magadcs::control

@@ -19,13 +19,26 @@
 
 namespace magadcs::io {
 
+// The capture law of modes.capture (control/modes.hpp, design/capture.hpp), read, not designed.
+struct CaptureConfig {
+  enum class Kind {
+    scaled_pd,  // Lovera & Astolfi's scaled P-D, its gains designed by the assembly
+    pd,         // a P-D with the file's Kp and Kd
+  };
+  Kind kind = Kind::scaled_pd;
+  std::optional<double> bandwidth_mean_motions;  // scaled_pd: w_n / n (unset: the design's default)
+  std::optional<double> damping;                 // scaled_pd: zeta (unset: the design's default)
+  control::DesignSpec pd;                        // pd: its Kp, Kd and moment law
+  std::string at;                                // "FILE:LINE: modes.capture"
+};
+
 // The flight computer's laws as the file gives them (controller, or modes), read and checked but
 // not designed: assemble/assemble.hpp designs and builds them.
 struct LawConfig {
   enum class Kind {
     linear,  // controller.type none, pd, lqr or periodic_lqr (ScenarioConfig::design)
     bdot,    // controller.type bdot
-    modes,   // modes: B-dot (detumble) and the linear law (pointing) under a mode manager
+    modes,   // modes: B-dot (detumble), a capture law where given and the linear law (pointing) under a mode manager
   };
   Kind kind = Kind::linear;
   // Kind::bdot: the law; Kind::modes: the detumble law (its period the manager's)
@@ -34,7 +47,8 @@ struct LawConfig {
   // computed by the assembly; where the file asks for it ("FILE:LINE: KEY" of the gain)
   std::optional<std::string> bdot_formula_gain_at;
   std::optional<control::ModeSwitching> switching;  // Kind::modes
-  bool start_pointing = false;                      // Kind::modes: modes.start is pointing
+  std::optional<CaptureConfig> capture;             // Kind::modes with modes.capture
+  control::ModeManager::Mode start = control::ModeManager::detumble;  // Kind::modes: modes.start
   // The flight computer's period [s] (0: a continuous law)
   double sample_period_s = 0.0;
   // "FILE:LINE: KEY" of the linear law's section (controller or modes.pointing): its design's

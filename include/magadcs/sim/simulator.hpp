@@ -93,7 +93,7 @@ struct Summary {
   long rhs_evaluations = 0;
   double wall_time_s = 0.0;
   // the law's modes (one for a law without a mode manager), its changes in time order, the time
-  // spent in each, and the first change into pointing (detumbled)
+  // spent in each, and the first change out of a mode manager's detumble (detumbled)
   std::vector<std::string> modes;
   std::vector<ModeChange> mode_changes;
   std::vector<double> time_in_mode_s;
