@@ -32,7 +32,7 @@ void validate(const ModeSwitching& s, bool capture) {
   if (!(std::isfinite(s.capture_hold_s) && s.capture_hold_s >= 0.0))
     throw Error("modes.to_pointing.hold_s: must be >= 0 and finite");
   if (!(std::isfinite(s.capture_below_radps) && s.capture_below_radps >= 0.0))
-    throw Error("modes.to_pointing.below_degps: must be positive and finite");
+    throw Error("modes.to_pointing.below_degps: must be >= 0 and finite (0: no rate condition)");
   if (s.capture_below_radps > 0.0 && !(s.capture_below_radps < s.to_detumble_above_radps))
     throw Error("modes.to_pointing.below_degps: must be below modes.to_detumble.above_degps");
   if (s.max_changes < 0) throw Error("modes.max_mode_changes: must be >= 0");
