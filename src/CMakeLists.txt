@@ -53,6 +53,7 @@ add_library(magadcs
   control/pd.cpp
   control/attitude_estimator.cpp
   control/flight_computer.cpp
+  control/dipole_estimator.cpp
   determination/wahba.cpp
   determination/mekf.cpp
   design/riccati.cpp

@@ -30,6 +30,7 @@ add_executable(magadcs_tests
   sim/test_estimator.cpp
   sim/test_flight_computer.cpp
   sim/test_capture_examples.cpp
+  sim/test_dipole_estimator.cpp
   io/test_scenario.cpp
   io/test_results.cpp
   io/test_scenario_hardware.cpp

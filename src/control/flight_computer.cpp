@@ -16,8 +16,8 @@ Eigen::Vector3d FlightFieldModel::eci_T(double t_s, const Eigen::Vector3d& r) co
 }
 
 FlightComputer::FlightComputer(std::unique_ptr<Controller> law, std::optional<FlightFieldModel> field,
-                               std::optional<AttitudeEstimator> estimator)
-    : law_(std::move(law)), field_(std::move(field)), estimator_(std::move(estimator)) {
+                               std::optional<AttitudeEstimator> estimator, std::optional<DipoleEstimator> dipole)
+    : law_(std::move(law)), field_(std::move(field)), estimator_(std::move(estimator)), dipole_(std::move(dipole)) {
   if (!law_) throw Error("flight computer: no law");
   if (field_ && !field_->model) throw Error("flight computer: the flight field model is empty");
 }
@@ -44,11 +44,14 @@ Eigen::Vector3d FlightComputer::cycle(const FlightReadings& in) {
     if (B_model_eci) m.B_model_body_T = at.q_bi.matrix() * *B_model_eci;
   }
   m.dBdt_body_Tps = in.dBdt_body_Tps;
-  return law_->command(m);
+  if (!dipole_) return law_->command(m);
+  dipole_->cycle(m.t_s, m.q_bo, m.w_bi_radps, s.B_body_T, s.r_eci_m);
+  return law_->command(m) + dipole_->cancellation();
 }
 
 void FlightComputer::applied(const Eigen::Vector3d& m_Am2) {
   if (estimator_) estimator_->applied(m_Am2);
+  if (dipole_) dipole_->applied(m_Am2);
 }
 
 }  // namespace magadcs::control

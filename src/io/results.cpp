@@ -165,6 +165,10 @@ std::string summary_json(const sim::Scenario& sc, const sim::Result& r, const st
     j["time_in_mode_s"] = tm;
   }
   j["detumble_time_s"] = s.detumble_time_s ? nlohmann::ordered_json(*s.detumble_time_s) : nlohmann::ordered_json(nullptr);
+  if (s.residual_dipole_estimate_Am2) {
+    const Eigen::Vector3d& m = *s.residual_dipole_estimate_Am2;
+    j["residual_dipole_estimate_Am2"] = {m.x(), m.y(), m.z()};
+  }
   j["coil_energy_J"] = s.coil_energy_J;
   j["mean_coil_power_W"] = s.mean_coil_power_W;
   j["peak_coil_power_W"] = s.peak_coil_power_W;

@@ -235,9 +235,36 @@ void read_estimator(const Reader& rd, const YAML::Node& n, sim::Hardware& hw) {
   }
 }
 
+// hardware.dipole_estimator
+void read_dipole_estimator(const Reader& rd, const YAML::Node& n, sim::Hardware& hw) {
+  if (!n["dipole_estimator"].IsDefined()) return;
+  const YAML::Node e = n["dipole_estimator"];
+  const std::string P = "hardware.dipole_estimator";
+  if (e.IsNull()) {
+    hw.dipole_estimator = control::DipoleEstimatorSpec{};
+    return;
+  }
+  rd.keys(e, P, {"time_constant_s", "max_rate_degps", "min_time_s", "compensate"});
+  control::DipoleEstimatorSpec spec;
+  if (e["time_constant_s"].IsDefined())
+    spec.time_constant_s = non_negative(rd, e["time_constant_s"], P + ".time_constant_s", "a time constant");
+  if (e["max_rate_degps"].IsDefined())
+    spec.max_rate_radps = rd.positive(e["max_rate_degps"], P + ".max_rate_degps") * M_PI / 180.0;
+  if (e["min_time_s"].IsDefined())
+    spec.min_time_s = non_negative(rd, e["min_time_s"], P + ".min_time_s", "a time");
+  if (e["compensate"].IsDefined()) spec.compensate = rd.boolean(e["compensate"], P + ".compensate");
+  try {
+    control::validate(spec);
+  } catch (const Error& err) {
+    rd.fail(e, P, err.what());
+  }
+  hw.dipole_estimator = spec;
+}
+
 void read_determination(const Reader& rd, const YAML::Node& n, sim::Hardware& hw) {
   read_attitude_sensors(rd, n, hw);
   read_estimator(rd, n, hw);
+  read_dipole_estimator(rd, n, hw);
 }
 
 }  // namespace
@@ -247,7 +274,8 @@ sim::Hardware read_hardware(const Reader& rd, const YAML::Node& n, const sim::Sc
                             const std::string& base_dir) {
   sim::Hardware hw;
   rd.keys(n, "hardware",
-          {"magnetometer", "torquers", "flight_field", "gyro", "sun_sensors", "camera", "estimator"});
+          {"magnetometer", "torquers", "flight_field", "gyro", "sun_sensors", "camera", "estimator",
+           "dipole_estimator"});
   if (n["flight_field"].IsDefined()) {
     const YAML::Node f = n["flight_field"];
     const std::string P = "hardware.flight_field";

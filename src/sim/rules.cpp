@@ -150,6 +150,9 @@ Found hardware(const Scenario& sc, double period, const std::string& period_key)
                        num(m.sample_period_s) + " s is longer than the flight computer's period " +
                            num(period) + " s (" + period_key + "): it could not give a reading every cycle");
   }
+  if (hw.dipole_estimator && period == 0.0)
+    return violation({"hardware.dipole_estimator"},
+                     "the residual dipole's estimator runs on a sampled flight computer: " + give);
   if (!hw.estimator) {
     const char* sensor = hw.gyro ? "gyro" : hw.sun_sensors ? "sun_sensors" : hw.camera ? "camera" : nullptr;
     if (sensor != nullptr)

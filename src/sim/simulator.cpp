@@ -168,7 +168,19 @@ control::FlightComputer flight_computer(const Scenario& sc, std::unique_ptr<cont
   if (const auto& ff = sc.hardware.flight_field)
     flight_field = control::FlightFieldModel{ff->model, ff->options, ff->frozen_year, sc.epoch.decimal_year(),
                                              theta0,    sc.field.earth_rate_radps};
-  return control::FlightComputer(std::move(law), std::move(flight_field), std::move(estimator));
+  std::optional<control::DipoleEstimator> dipole;
+  if (const auto& ds = sc.hardware.dipole_estimator) {
+    control::DipoleEstimatorModel dm;
+    dm.inertia = sc.spacecraft.inertia;
+    dm.mu_m3ps2 = sc.mu;
+    // the coils' mean moment over a period per unit of target: on for d (T - t_b) of T
+    if (const auto& t = sc.hardware.torquers) {
+      const double T = law->sample_period_s();
+      dm.on_fraction = t->duty * (T - t->blanking_s) / T;
+    }
+    dipole.emplace(*ds, dm);
+  }
+  return control::FlightComputer(std::move(law), std::move(flight_field), std::move(estimator), std::move(dipole));
 }
 
 }  // namespace
@@ -513,6 +525,7 @@ Result run(const Scenario& sc, const control::Controller& controller, SampleSink
   }
 
   stats.finish(sum);
+  if (fc && fc->dipole_estimator()) sum.residual_dipole_estimate_Am2 = fc->dipole_estimator()->estimate();
   if (cycle) {  // exact where the drive's intervals are known
     // the moment's integrated square and RMS over the run from the coils' moment, not from the
     // history's period targets (which the coils carry only in their on-window)

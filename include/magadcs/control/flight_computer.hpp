@@ -1,8 +1,9 @@
 // The flight computer: the flight software as one unit, with a narrow interface (docs/hardware_loop.md,
 // docs/determination.md). Sensor readings and its own models in; the torquers' moment command
 // and its telemetry out; state of its own. It holds the law (a sampled Controller: P-D, LQR,
-// periodic LQR, B-dot, or the mode manager over two of them), the attitude filter where there
-// is one (attitude_estimator.hpp), and the flight software's field model where there is one.
+// periodic LQR, B-dot, or the mode manager over them), the attitude filter where there is one
+// (attitude_estimator.hpp), the residual dipole's estimator where there is one
+// (dipole_estimator.hpp), and the flight software's field model where there is one.
 // It cannot see the plant: its headers include nothing of sim/, and all it is given is
 // FlightReadings. The simulator alternates the plant and this (sim/simulator.cpp); it is the
 // unit that the C export and a user's own flight code stand in for.
@@ -17,6 +18,7 @@
 #include "magadcs/attitude/quaternion.hpp"
 #include "magadcs/control/attitude_estimator.hpp"
 #include "magadcs/control/controller.hpp"
+#include "magadcs/control/dipole_estimator.hpp"
 #include "magadcs/field/model.hpp"
 
 namespace magadcs::control {
@@ -55,9 +57,10 @@ struct FlightReadings {
 class FlightComputer {
  public:
   FlightComputer(std::unique_ptr<Controller> law, std::optional<FlightFieldModel> field,
-                 std::optional<AttitudeEstimator> estimator);
+                 std::optional<AttitudeEstimator> estimator, std::optional<DipoleEstimator> dipole = std::nullopt);
 
-  // One cycle: the law's moment command [A m^2, body axes], before the moment limits.
+  // One cycle: the law's moment command [A m^2, body axes], before the moment limits; with a
+  // dipole estimator that compensates, the estimate's cancellation added.
   Eigen::Vector3d cycle(const FlightReadings& in);
   // The moment the torquers were set to from this cycle on (after the limits and the drive's
   // quantisation): the gyro-less filter's model torque.
@@ -66,11 +69,13 @@ class FlightComputer {
   [[nodiscard]] Controller& law() { return *law_; }
   [[nodiscard]] const Controller& law() const { return *law_; }
   [[nodiscard]] const AttitudeEstimator* estimator() const { return estimator_ ? &*estimator_ : nullptr; }
+  [[nodiscard]] const DipoleEstimator* dipole_estimator() const { return dipole_ ? &*dipole_ : nullptr; }
 
  private:
   std::unique_ptr<Controller> law_;
   std::optional<FlightFieldModel> field_;
   std::optional<AttitudeEstimator> estimator_;
+  std::optional<DipoleEstimator> dipole_;
 };
 
 }  // namespace magadcs::control

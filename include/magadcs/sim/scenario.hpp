@@ -15,6 +15,7 @@
 #include "magadcs/attitude/dynamics.hpp"
 #include "magadcs/attitude/quaternion.hpp"
 #include "magadcs/control/actuation.hpp"
+#include "magadcs/control/dipole_estimator.hpp"
 #include "magadcs/control/gyro.hpp"
 #include "magadcs/control/magnetometer.hpp"
 #include "magadcs/control/sun_sensors.hpp"
@@ -95,6 +96,9 @@ struct Hardware {
   std::optional<control::SunSensorSpec> sun_sensors;
   std::optional<control::VectorCameraSpec> camera;
   std::optional<control::EstimatorSpec> estimator;
+  // The flight software's estimate of the residual dipole, cancelled by the laws
+  // (control/dipole_estimator.hpp). Empty: none.
+  std::optional<control::DipoleEstimatorSpec> dipole_estimator;
 };
 
 enum class Integrator { rk4, dopri5, rkf78 };

@@ -98,6 +98,9 @@ struct Summary {
   std::vector<ModeChange> mode_changes;
   std::vector<double> time_in_mode_s;
   std::optional<double> detumble_time_s;
+  // the flight software's estimate of the residual dipole at the end (hardware.dipole_estimator;
+  // empty without one, or before it is observable) [A m^2, body axes]
+  std::optional<Eigen::Vector3d> residual_dipole_estimate_Am2;
   // the coils' energy over the run (exact for a sampled law: the drive's closed form over each
   // interval; trapezoidal over the output samples for a continuous one), its mean power, and
   // the peak power [J, W]
