@@ -51,6 +51,7 @@ add_library(magadcs
   control/bdot.cpp
   control/modes.cpp
   control/pd.cpp
+  control/pid.cpp
   control/attitude_estimator.cpp
   control/flight_computer.cpp
   control/dipole_estimator.cpp

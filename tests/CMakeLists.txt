@@ -38,6 +38,7 @@ add_executable(magadcs_tests
   io/test_campaign_report.cpp
   control/test_control.cpp
   control/test_capture.cpp
+  control/test_pid.cpp
   control/test_riccati.cpp
   control/test_periodic_riccati.cpp
   control/test_linear_model.cpp

@@ -5,6 +5,7 @@
 
 #include "magadcs/control/bdot.hpp"
 #include "magadcs/control/modes.hpp"
+#include "magadcs/control/pid.hpp"
 #include "magadcs/design/capture.hpp"
 #include "magadcs/design/design.hpp"
 #include "magadcs/design/detumble.hpp"
@@ -60,6 +61,14 @@ std::unique_ptr<control::Controller> capture_law(const io::ScenarioConfig& c) {
       const control::CaptureGains g = control::scaled_pd_gains(
           c.scenario.spacecraft.inertia, std::sqrt(c.scenario.mu / (a * a * a)),
           cc.bandwidth_mean_motions.value_or(control::kCaptureBandwidth), cc.damping.value_or(control::kCaptureDamping));
+      if (cc.integral_orbits) {
+        const double T_orbit = 2.0 * M_PI * std::sqrt(a * a * a / c.scenario.mu);
+        return control::make_in_frame(
+            std::make_unique<control::PidController>(g.kp_Nm_per_rad, g.kd_Nms_per_rad, *cc.integral_orbits * T_orbit,
+                                                     cc.integral_limit_deg * M_PI / 180.0,
+                                                     control::MomentLaw::projection, c.laws.switching->sample_period_s),
+            sim::equilibrium(c.scenario).R_be);
+      }
       spec.kind = control::LawKind::pd;
       spec.law = control::MomentLaw::projection;
       spec.Kp = g.kp_Nm_per_rad * Eigen::Matrix3d::Identity();

@@ -99,6 +99,10 @@ bool ModeManager::held(bool met, double t_s, double hold_s) {
 }
 
 void ModeManager::change_to(Mode m) {
+  // a law with state of its own (an integral) starts afresh as it takes over; B-dot keeps its
+  // filter warm
+  if (m == capture) capture_->reset();
+  if (m == pointing) pointing_->reset();
   mode_ = m;
   below_ = false;
   ++changes_;

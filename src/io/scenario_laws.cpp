@@ -284,7 +284,16 @@ CaptureConfig read_capture(const Reader& rd, const YAML::Node& n) {
   if (!n.IsMap()) rd.fail(n, P, "expected a mapping (type: scaled_pd, or type: pd with Kp and Kd)");
   const std::string type = rd.choice(rd.required(n, P, "type"), P + ".type", {"scaled_pd", "pd"});
   if (type == "scaled_pd") {
-    rd.keys(n, P, {"type", "bandwidth_mean_motions", "damping"});
+    rd.keys(n, P, {"type", "bandwidth_mean_motions", "damping", "integral_orbits", "integral_limit_deg"});
+    if (n["integral_orbits"].IsDefined())
+      c.integral_orbits = rd.positive(n["integral_orbits"], P + ".integral_orbits");
+    if (n["integral_limit_deg"].IsDefined()) {
+      if (!n["integral_orbits"].IsDefined())
+        rd.fail(n["integral_limit_deg"], P + ".integral_limit_deg", "used with integral_orbits only");
+      c.integral_limit_deg = rd.positive(n["integral_limit_deg"], P + ".integral_limit_deg");
+      if (!(c.integral_limit_deg <= 90.0))
+        rd.fail(n["integral_limit_deg"], P + ".integral_limit_deg", "must be at most 90");
+    }
     if (n["bandwidth_mean_motions"].IsDefined()) {
       const double b = rd.positive(n["bandwidth_mean_motions"], P + ".bandwidth_mean_motions");
       if (!(b <= 100.0))

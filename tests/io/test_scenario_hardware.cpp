@@ -252,6 +252,13 @@ TEST(ScenarioHardware, CaptureBadInputNamesTheKey) {
   expect_scenario_error(test::replace_first(c, "type: scaled_pd", "type: scaled_pd, bandwidth_mean_motions: 0"), 33,
                         "modes.capture.bandwidth_mean_motions", "positive");
   expect_scenario_error(test::replace_first(c, "type: scaled_pd", "type: scaled_pd, Kp: 1"), 33, "modes.capture", "Kp");
+  expect_scenario_error(test::replace_first(c, "type: scaled_pd", "type: scaled_pd, integral_limit_deg: 5"), 33,
+                        "modes.capture.integral_limit_deg", "used with integral_orbits only");
+  expect_scenario_error(test::replace_first(c, "type: scaled_pd", "type: scaled_pd, integral_orbits: 0"), 33,
+                        "modes.capture.integral_orbits", "positive");
+  expect_scenario_error(
+      test::replace_first(c, "type: scaled_pd", "type: scaled_pd, integral_orbits: 2, integral_limit_deg: 100"), 33,
+      "modes.capture.integral_limit_deg", "at most 90");
   expect_scenario_error(test::replace_first(c, "  back_to_capture:", "  max_mode_changes: 1\n  back_to_capture:"), 35,
                         "modes.max_mode_changes", "2..1000000");
   expect_scenario_error(test::replace_first(kGood, "  to_detumble:", "  start: capture\n  to_detumble:"), 33, "modes.start",

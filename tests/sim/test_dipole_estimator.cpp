@@ -107,7 +107,7 @@ TEST(DipoleEstimator, BadInputNamesTheKey) {
   expect_scenario_error(test::replace_first(s, "{time_constant_s: 0}", "{max_rate_degps: 0}"), 15,
                         "hardware.dipole_estimator.max_rate_degps", "positive");
   expect_scenario_error(test::replace_first(s, "{time_constant_s: 0}", "{compensate: maybe}"), 15,
-                        "hardware.dipole_estimator.compensate", "");
+                        "hardware.dipole_estimator.compensate", "is not true or false");
   expect_scenario_error(test::replace_first(s, "{time_constant_s: 0}", "{tau_s: 1}"), 15, "hardware.dipole_estimator",
                         "tau_s");
   // a continuous law has no flight computer to run it

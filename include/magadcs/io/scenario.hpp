@@ -28,6 +28,8 @@ struct CaptureConfig {
   Kind kind = Kind::scaled_pd;
   std::optional<double> bandwidth_mean_motions;  // scaled_pd: w_n / n (unset: the design's default)
   std::optional<double> damping;                 // scaled_pd: zeta (unset: the design's default)
+  std::optional<double> integral_orbits;         // scaled_pd: integral action's time T_i in orbits (unset: none)
+  double integral_limit_deg = 10.0;              // scaled_pd with integral: the clip of z / T_i
   control::DesignSpec pd;                        // pd: its Kp, Kd and moment law
   std::string at;                                // "FILE:LINE: modes.capture"
 };
