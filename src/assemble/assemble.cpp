@@ -58,9 +58,15 @@ std::unique_ptr<control::Controller> capture_law(const io::ScenarioConfig& c) {
     control::DesignSpec spec = cc.pd;
     if (cc.kind == io::CaptureConfig::Kind::scaled_pd) {
       const double a = orbit::to_elements(c.scenario.orbit0, c.scenario.mu).a_m;
+      // neither given: the defaults, or the Floquet search's pair where they do not hold
+      double bandwidth = cc.bandwidth_mean_motions.value_or(control::kCaptureBandwidth);
+      double damping = cc.damping.value_or(control::kCaptureDamping);
+      if (!cc.bandwidth_mean_motions && !cc.damping) {
+        const control::CaptureChoice ch = control::choose_scaled_pd(c.scenario, c.laws.switching->sample_period_s);
+        bandwidth = ch.bandwidth, damping = ch.damping;
+      }
       const control::CaptureGains g = control::scaled_pd_gains(
-          c.scenario.spacecraft.inertia, std::sqrt(c.scenario.mu / (a * a * a)),
-          cc.bandwidth_mean_motions.value_or(control::kCaptureBandwidth), cc.damping.value_or(control::kCaptureDamping));
+          c.scenario.spacecraft.inertia, std::sqrt(c.scenario.mu / (a * a * a)), bandwidth, damping);
       if (cc.integral_orbits) {
         const double T_orbit = 2.0 * M_PI * std::sqrt(a * a * a / c.scenario.mu);
         return control::make_in_frame(

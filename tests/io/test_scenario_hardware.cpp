@@ -213,16 +213,26 @@ TEST(ScenarioHardware, CaptureKeysAndTheDesignedGains) {
   EXPECT_DOUBLE_EQ(sw.pointing_to_capture_above_rad, 30.0 * kDeg);
   EXPECT_EQ(sw.max_changes, control::kDefaultMaxModeChanges);
   EXPECT_EQ(mm->mode_names().size(), 3u);
-  // the capture law: the scaled P-D of the inertia's largest moment at the orbit's mean motion
+  // the capture law: the scaled P-D of the inertia's largest moment at the orbit's mean motion,
+  // at the bandwidth and damping of the Floquet choice (neither is given)
   const auto* pd = mm->law(control::ModeManager::capture).pd_form();
   ASSERT_NE(pd, nullptr);
   const double a = 6878.137e3, n = std::sqrt(ls.scenario.mu / (a * a * a));
-  const control::CaptureGains g = control::scaled_pd_gains(ls.scenario.spacecraft.inertia, n);
+  const control::CaptureChoice ch = control::choose_scaled_pd(ls.scenario, 1.0);
+  const control::CaptureGains g = control::scaled_pd_gains(ls.scenario.spacecraft.inertia, n, ch.bandwidth, ch.damping);
   EXPECT_NEAR(g.J_max_kgm2, 0.0018, 1e-15);
   EXPECT_NEAR(pd->Kp(0, 0), g.kp_Nm_per_rad, 1e-9 * g.kp_Nm_per_rad);  // a from the elements: 1e-9
   EXPECT_NEAR(pd->Kd(2, 2), g.kd_Nms_per_rad, 1e-9 * g.kd_Nms_per_rad);
   EXPECT_EQ(pd->Kp(0, 1), 0.0);
   EXPECT_EQ(pd->law, control::MomentLaw::projection);
+  // given, the bandwidth is used as it is
+  const LoadedScenario l1 = parse_scenario(
+      test::replace_first(with_capture(), "{type: scaled_pd}", "{type: scaled_pd, bandwidth_mean_motions: 1.0}"),
+      "s.yaml");
+  const auto* m1 = dynamic_cast<const control::ModeManager*>(l1.controller.get());
+  ASSERT_NE(m1, nullptr);
+  const control::CaptureGains g1 = control::scaled_pd_gains(ls.scenario.spacecraft.inertia, n, 1.0);
+  EXPECT_NEAR(m1->law(control::ModeManager::capture).pd_form()->Kp(1, 1), g1.kp_Nm_per_rad, 1e-9 * g1.kp_Nm_per_rad);
   // an explicit P-D, the bound and the start
   const LoadedScenario l2 = parse_scenario(
       test::replace_first(with_capture(), "  capture: {type: scaled_pd}\n",

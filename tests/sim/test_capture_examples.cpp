@@ -10,6 +10,9 @@
 #include <random>
 
 #include "magadcs/assemble/assemble.hpp"
+#include "magadcs/design/capture.hpp"
+#include "magadcs/design/design.hpp"
+#include "magadcs/orbit/elements.hpp"
 #include "magadcs/sim/simulator.hpp"
 #include "support.hpp"
 
@@ -61,6 +64,46 @@ TEST(CaptureExamples, The3uExampleReachesPointingFromRandomTipOffs) {
   EXPECT_LE(t.most_changes, 4);
   std::cout << "[ measured ] 3U example, 12 random tip-offs: " << t.within << " of 12 within 5 deg (worst "
             << t.worst_deg << " deg), at most " << t.most_changes << " mode changes\n";
+}
+
+// The capture gains' choice against the nonlinear loop it predicts: the 1U example's orbit (420
+// km, 51.6 deg) makes the default pair's linearised loop Floquet-unstable, and the pair chosen
+// instead stable; flown without the environment, the hardware or the residual dipole from the
+// end of the example's detumbling (its attitude, 0.3 deg/s per axis), the default gains end
+// more than 10 deg off and the chosen ones within 0.5 deg. The 3U keeps the defaults.
+TEST(CaptureExamples, TheGainsChosenByFloquetPredictTheNonlinearLoop) {
+  assemble::LoadedScenario u3 = assemble::load_scenario(test::source_path("examples/cubesat_3u_detumble.yaml"));
+  const control::CaptureChoice c3 = control::choose_scaled_pd(u3.scenario, 1.0);
+  EXPECT_EQ(c3.bandwidth, control::kCaptureBandwidth);
+  EXPECT_EQ(c3.damping, control::kCaptureDamping);
+  EXPECT_LE(c3.spectral_radius, control::kCaptureRadius);
+
+  assemble::LoadedScenario u1 = assemble::load_scenario(test::source_path("examples/cubesat_1u_detumble.yaml"));
+  Scenario& sc = u1.scenario;
+  sc.environment = Environment{};
+  sc.spacecraft.plates.clear();
+  sc.spacecraft.residual_dipole_Am2.setZero();
+  sc.hardware = Hardware{};
+  sc.w0_radps = Eigen::Vector3d(0.3, -0.3, 0.3) * kDeg;
+  const control::CaptureChoice c1 = control::choose_scaled_pd(sc, 1.0);
+  EXPECT_GT(c1.evaluated, 1);
+  EXPECT_LT(c1.spectral_radius, 1.0);
+  const double a = orbit::to_elements(sc.orbit0, sc.mu).a_m, n = std::sqrt(sc.mu / (a * a * a));
+  const auto fly = [&](double bandwidth, double damping) {
+    const control::CaptureGains g = control::scaled_pd_gains(sc.spacecraft.inertia, n, bandwidth, damping);
+    control::DesignSpec spec;
+    spec.kind = control::LawKind::pd, spec.law = control::MomentLaw::projection, spec.sample_period_s = 1.0;
+    spec.Kp = g.kp_Nm_per_rad * Eigen::Matrix3d::Identity(), spec.Kd = g.kd_Nms_per_rad * Eigen::Matrix3d::Identity();
+    const auto law = control::make_controller(spec, control::Mat36::Zero(), equilibrium(sc));
+    return simulate(sc, *law).summary.final_error_rad / kDeg;
+  };
+  const double chosen = fly(c1.bandwidth, c1.damping);
+  const double dflt = fly(control::kCaptureBandwidth, control::kCaptureDamping);
+  EXPECT_LT(chosen, 0.5);
+  EXPECT_GT(dflt, 10.0);
+  std::cout << "[ measured ] 1U orbit: default pair radius > 1, chosen (" << c1.bandwidth << " n, zeta "
+            << c1.damping << ") radius " << c1.spectral_radius << " after " << c1.evaluated
+            << " analyses; nonlinear, 12 orbits: " << dflt << " deg default, " << chosen << " deg chosen\n";
 }
 
 }  // namespace

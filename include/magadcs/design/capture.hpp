@@ -16,7 +16,10 @@
 // section 7c): every seed captured from 1.5 to 2.5 n at zeta 1.5; at 3 n the averaging broke.
 #pragma once
 
+#include <vector>
+
 #include "magadcs/attitude/dynamics.hpp"
+#include "magadcs/sim/scenario.hpp"
 
 namespace magadcs::control {
 
@@ -33,5 +36,22 @@ inline constexpr double kCaptureDamping = 1.5;
 // Throws Error for a mean motion, bandwidth or damping not positive and finite.
 CaptureGains scaled_pd_gains(const Inertia& I, double mean_motion_radps, double bandwidth = kCaptureBandwidth,
                              double damping = kCaptureDamping);
+
+// The scaled P-D's bandwidth and damping for a scenario: the defaults where the linearised loop
+// about the equilibrium (design.hpp, the projection's G(t)) is Floquet-stable with a spectral
+// radius of at most kCaptureRadius over an orbit; otherwise the pair of kCaptureBandwidths x
+// kCaptureDampings with the smallest radius. The averaging the law rests on fails at different
+// bandwidths in different orbits: the 3U example at 97.4 deg keeps the defaults, the 1U
+// example's orbit at 51.6 deg is unstable at them (7.5) and gets 0.75 n, zeta 2 (0.25).
+inline constexpr double kCaptureRadius = 0.5;
+inline const std::vector<double> kCaptureBandwidths = {0.5, 0.75, 1.0, 1.5, 2.0, 2.5, 3.0};
+inline const std::vector<double> kCaptureDampings = {1.0, 1.5, 2.0, 3.0};
+struct CaptureChoice {
+  double bandwidth = kCaptureBandwidth, damping = kCaptureDamping;
+  double spectral_radius = 0.0;  // of the loop with the chosen pair
+  int evaluated = 0;             // Floquet analyses made
+};
+// sample_period_s: the law's. Throws Error where the scenario has no linear model (no field).
+CaptureChoice choose_scaled_pd(const sim::Scenario& sc, double sample_period_s);
 
 }  // namespace magadcs::control
