@@ -195,7 +195,7 @@ TEST(ScenarioHardware, ALawWithoutATypeIsRefusedAtItsKey) {
 std::string with_capture(const std::string& text = kGood) {
   return test::replace_first(text, "  to_pointing: {below_degps: 0.5, hold_s: 300}\n",
                              "  to_capture: {below_degps: 0.5, hold_s: 300}\n"   // line 32
-                             "  capture: {type: scaled_pd}\n"                    // 33
+                             "  capture: {type: scaled_pd, damping: 1.5}\n"      // 33
                              "  to_pointing: {below_deg: 10, hold_s: 600}\n"     // 34
                              "  back_to_capture: {above_deg: 30}\n");            // 35
 }
@@ -213,13 +213,12 @@ TEST(ScenarioHardware, CaptureKeysAndTheDesignedGains) {
   EXPECT_DOUBLE_EQ(sw.pointing_to_capture_above_rad, 30.0 * kDeg);
   EXPECT_EQ(sw.max_changes, control::kDefaultMaxModeChanges);
   EXPECT_EQ(mm->mode_names().size(), 3u);
-  // the capture law: the scaled P-D of the inertia's largest moment at the orbit's mean motion,
-  // at the bandwidth and damping of the Floquet choice (neither is given)
+  // the capture law: the scaled P-D of the inertia's largest moment at the orbit's mean motion
+  // (a key given: no Floquet choice, tests/sim/test_capture_examples.cpp checks that one)
   const auto* pd = mm->law(control::ModeManager::capture).pd_form();
   ASSERT_NE(pd, nullptr);
   const double a = 6878.137e3, n = std::sqrt(ls.scenario.mu / (a * a * a));
-  const control::CaptureChoice ch = control::choose_scaled_pd(ls.scenario, 1.0);
-  const control::CaptureGains g = control::scaled_pd_gains(ls.scenario.spacecraft.inertia, n, ch.bandwidth, ch.damping);
+  const control::CaptureGains g = control::scaled_pd_gains(ls.scenario.spacecraft.inertia, n);
   EXPECT_NEAR(g.J_max_kgm2, 0.0018, 1e-15);
   EXPECT_NEAR(pd->Kp(0, 0), g.kp_Nm_per_rad, 1e-9 * g.kp_Nm_per_rad);  // a from the elements: 1e-9
   EXPECT_NEAR(pd->Kd(2, 2), g.kd_Nms_per_rad, 1e-9 * g.kd_Nms_per_rad);
@@ -227,7 +226,7 @@ TEST(ScenarioHardware, CaptureKeysAndTheDesignedGains) {
   EXPECT_EQ(pd->law, control::MomentLaw::projection);
   // given, the bandwidth is used as it is
   const LoadedScenario l1 = parse_scenario(
-      test::replace_first(with_capture(), "{type: scaled_pd}", "{type: scaled_pd, bandwidth_mean_motions: 1.0}"),
+      test::replace_first(with_capture(), "damping: 1.5}", "damping: 1.5, bandwidth_mean_motions: 1.0}"),
       "s.yaml");
   const auto* m1 = dynamic_cast<const control::ModeManager*>(l1.controller.get());
   ASSERT_NE(m1, nullptr);
@@ -235,7 +234,7 @@ TEST(ScenarioHardware, CaptureKeysAndTheDesignedGains) {
   EXPECT_NEAR(m1->law(control::ModeManager::capture).pd_form()->Kp(1, 1), g1.kp_Nm_per_rad, 1e-9 * g1.kp_Nm_per_rad);
   // an explicit P-D, the bound and the start
   const LoadedScenario l2 = parse_scenario(
-      test::replace_first(with_capture(), "  capture: {type: scaled_pd}\n",
+      test::replace_first(with_capture(), "  capture: {type: scaled_pd, damping: 1.5}\n",
                           "  capture: {type: pd, law: projection, Kp: [1.0e-7, 1.0e-7, 1.0e-7], Kd: [1.0e-4, 1.0e-4, "
                           "1.0e-4]}\n  max_mode_changes: 4\n  start: capture\n"),
       "s.yaml");

@@ -66,6 +66,19 @@ TEST(CaptureExamples, The3uExampleReachesPointingFromRandomTipOffs) {
             << t.worst_deg << " deg), at most " << t.most_changes << " mode changes\n";
 }
 
+// The capture campaign's nominal (examples/cubesat_campaign_capture.yaml): it settles within its
+// 5 deg, and the flight software's estimate of the nominal's residual dipole, [2, 0, -1]e-4
+// A m^2, is the truth to 1e-9 A m^2 (no drag or SRP in this example, ideal sensors: measured
+// 1e-12).
+TEST(CaptureExamples, TheCaptureCampaignsNominalSettlesAndKnowsItsDipole) {
+  assemble::LoadedScenario ls = assemble::load_scenario(test::source_path("examples/cubesat_campaign_capture.yaml"));
+  const Result r = simulate(ls.scenario, *ls.controller);
+  ASSERT_TRUE(r.summary.settling_time_s.has_value());
+  EXPECT_LT(r.summary.final_error_rad / kDeg, 5.0);
+  ASSERT_TRUE(r.summary.residual_dipole_estimate_Am2.has_value());
+  EXPECT_LT((*r.summary.residual_dipole_estimate_Am2 - ls.scenario.spacecraft.residual_dipole_Am2).norm(), 1e-9);
+}
+
 // The capture gains' choice against the nonlinear loop it predicts: the 1U example's orbit (420
 // km, 51.6 deg) makes the default pair's linearised loop Floquet-unstable, and the pair chosen
 // instead stable; flown without the environment, the hardware or the residual dipole from the
