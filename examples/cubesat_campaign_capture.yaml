@@ -6,8 +6,9 @@
 # for 3000 s (issue 26's bar).
 #   magadcs campaign examples/cubesat_campaign_capture.yaml -n 500 -o out/cubesat-capture
 #   magadcs campaign report out/cubesat-capture
-# Its first 100 runs (docs/control.md, section 7e): 85 settle, 96 end within 5 deg, 68 within 2 deg
-# (the LQR of the other example: 21 settle at this bar). Issue 26 asks for 99 %: not reached.
+# Its 500 runs (docs/control.md, section 7e): 440 settle (88 %), 482 end within 5 deg, 369 within
+# 2 deg (the LQR of the other example: 21 of its first 100 settle at this bar). Issue 26 asks for
+# 99 %: not reached.
 name: cubesat-3u-campaign-capture
 epoch: 2026-03-01T00:00:00
 spacecraft:
