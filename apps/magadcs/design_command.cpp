@@ -16,9 +16,7 @@
 
 #include "cli_util.hpp"
 #include "commands.hpp"
-#include "magadcs/design/capture.hpp"
 #include "magadcs/design/design.hpp"
-#include "magadcs/orbit/elements.hpp"
 #include "magadcs/control/lqr.hpp"
 #include "magadcs/design/optimize.hpp"
 #include "magadcs/design/robustness.hpp"
@@ -203,49 +201,6 @@ int write_optimized_pd(const Args& a, const control::PdOptimizeResult& r) {
 
 }  // namespace
 
-// The capture law of a mode manager (modes.capture), where there is one: its gains, and for the
-// scaled P-D the bandwidth and damping with the Floquet radius of its linearised loop and why
-// they are the ones (given, the defaults, or the Floquet search's choice: docs/control.md 7c).
-void print_capture(std::ostream& os, const assemble::LoadedScenario& ls) {
-  if (!ls.laws.capture) return;
-  const io::CaptureConfig& cc = *ls.laws.capture;
-  const double period = ls.laws.switching->sample_period_s;
-  if (cc.kind == io::CaptureConfig::Kind::pd) {
-    os << "capture: the P-D of modes.capture as given\n";
-    return;
-  }
-  control::CaptureChoice ch;
-  std::string why;
-  if (!cc.bandwidth_mean_motions && !cc.damping) {
-    ch = control::choose_scaled_pd(ls.scenario, period);
-    why = ch.evaluated == 1 ? "the defaults: their loop's radius is at most " + format_number(control::kCaptureRadius, 3)
-                            : "the smallest radius of " + std::to_string(ch.evaluated) +
-                                  " pairs: the defaults' loop's radius is above " +
-                                  format_number(control::kCaptureRadius, 3);
-  } else {
-    ch.bandwidth = cc.bandwidth_mean_motions.value_or(control::kCaptureBandwidth);
-    ch.damping = cc.damping.value_or(control::kCaptureDamping);
-    why = "as the file gives them";
-    const double a = orbit::to_elements(ls.scenario.orbit0, ls.scenario.mu).a_m;
-    const control::CaptureGains g =
-        control::scaled_pd_gains(ls.scenario.spacecraft.inertia, std::sqrt(ls.scenario.mu / (a * a * a)), ch.bandwidth,
-                                 ch.damping);
-    control::DesignSpec spec;
-    spec.kind = control::LawKind::pd, spec.law = control::MomentLaw::projection, spec.sample_period_s = period;
-    spec.Kp = g.kp_Nm_per_rad * Eigen::Matrix3d::Identity(), spec.Kd = g.kd_Nms_per_rad * Eigen::Matrix3d::Identity();
-    ch.spectral_radius = control::design(ls.scenario, spec).floquet.spectral_radius;
-  }
-  const double a = orbit::to_elements(ls.scenario.orbit0, ls.scenario.mu).a_m;
-  const control::CaptureGains g = control::scaled_pd_gains(
-      ls.scenario.spacecraft.inertia, std::sqrt(ls.scenario.mu / (a * a * a)), ch.bandwidth, ch.damping);
-  os << "capture: scaled P-D with the projection (Lovera & Astolfi), w_n " << format_number(ch.bandwidth, 4)
-     << " n, zeta " << format_number(ch.damping, 4) << " (" << why << "): kp " << format_number(g.kp_Nm_per_rad, 6)
-     << " N m/rad, kd " << format_number(g.kd_Nms_per_rad, 6) << " N m s/rad; linearised loop's spectral radius "
-     << format_number(ch.spectral_radius, 6) << (ch.spectral_radius < 1.0 ? " (stable)" : " (UNSTABLE)");
-  if (cc.integral_orbits) os << "; integral action, T_i " << format_number(*cc.integral_orbits, 4) << " orbits";
-  os << "\n";
-}
-
 std::function<int()> add_design_command(CLI::App& app) {
   struct Args {
     std::string scenario;
@@ -265,7 +220,6 @@ std::function<int()> add_design_command(CLI::App& app) {
     ls.design.floquet.periods = a->periods;
     const control::Design d = control::design(ls.scenario, ls.design);
     print_design(std::cout, ls, d);
-    print_capture(std::cout, ls);
     const std::optional<control::FloquetResult> f5 = control::multi_orbit_check(d, ls.design);
     if (f5) {
       const double rho5 = f5->spectral_radius;

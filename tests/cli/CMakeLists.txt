@@ -3,7 +3,7 @@
 # passed.
 foreach(case version help single_point json bad_line extrapolate_warns bad_header unknown_model bad_point field_default_igrf14 frames simulate simulate_bad
     coil_table_a2 coil_bad gg_stability slew pitch_field
-    robustness_bad robustness_run design_orbits design_capture optimize_constrained_bad tune tune_bad
+    robustness_bad robustness_run design_orbits optimize_constrained_bad tune tune_bad
     field_numbers field_overflow impossible_times slew_extreme work_bounds yaml_keys folders_as_files
     scenario_names optimize_model_path)
   add_test(NAME cli.${case}

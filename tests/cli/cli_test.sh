@@ -372,18 +372,6 @@ PY
   [ "$(rc)" = 0 ] || fail "exit $(rc)"
   has out '^over 5 orbits: spectral radius 0\.[0-9]* .* -> STABLE'
   if grep -q '^warning' "$tmp/out"; then fail "a warning for a loop that holds"; fi ;;
-design_capture)
-  # the capture law and why its gains are the ones: the 3U keeps the defaults, the 1U's orbit
-  # gets the Floquet search's pair (docs/control.md, section 7c)
-  src=$(cd "$(dirname "$0")/../.." && pwd)
-  run design "$src/examples/cubesat_3u_detumble.yaml"
-  [ "$(rc)" = 0 ] || fail "exit $(rc)"
-  has out '^capture: scaled P-D .* w_n 2 n, zeta 1.5 (the defaults: .*(stable)'
-  sed 's/^  pointing:$/  to_capture: {below_degps: 0.5, hold_s: 300}\n  capture: {type: scaled_pd, integral_orbits: 2}\n  pointing:/; s/^  to_pointing: {below_degps: 0.5, hold_s: 300}$/  to_pointing: {below_deg: 10, hold_s: 600}/' \
-    "$src/examples/cubesat_1u_detumble.yaml" > "$tmp/u1.yaml"
-  run design "$tmp/u1.yaml"
-  [ "$(rc)" = 0 ] || fail "exit $(rc)"
-  has out '^capture: .*(the smallest radius of 28 pairs: .*(stable); integral action, T_i 2 orbits$' ;;
 optimize_constrained_bad)
   src=$(cd "$(dirname "$0")/../.." && pwd)
   run optimize "$src/examples/thesis/6_3_gg_lqr.yaml" -o "$tmp/opt.yaml" --peak-moment-limit-Am2 -1
