@@ -54,34 +54,30 @@ control::BdotSpec bdot_law(const io::ScenarioConfig& c) {
 // manager's period, about the pointing law's equilibrium.
 std::unique_ptr<control::Controller> capture_law(const io::ScenarioConfig& c) {
   const io::CaptureConfig& cc = *c.laws.capture;
+  const double period = c.laws.switching->sample_period_s;
   try {
-    control::DesignSpec spec = cc.pd;
-    if (cc.kind == io::CaptureConfig::Kind::scaled_pd) {
-      const double a = orbit::to_elements(c.scenario.orbit0, c.scenario.mu).a_m;
-      // neither given: the defaults, or the Floquet search's pair where they do not hold
-      double bandwidth = cc.bandwidth_mean_motions.value_or(control::kCaptureBandwidth);
-      double damping = cc.damping.value_or(control::kCaptureDamping);
-      if (!cc.bandwidth_mean_motions && !cc.damping) {
-        const control::CaptureChoice ch = control::choose_scaled_pd(c.scenario, c.laws.switching->sample_period_s);
-        bandwidth = ch.bandwidth, damping = ch.damping;
-      }
-      const control::CaptureGains g = control::scaled_pd_gains(
-          c.scenario.spacecraft.inertia, std::sqrt(c.scenario.mu / (a * a * a)), bandwidth, damping);
-      if (cc.integral_orbits) {
-        const double T_orbit = 2.0 * M_PI * std::sqrt(a * a * a / c.scenario.mu);
-        return control::make_in_frame(
-            std::make_unique<control::PidController>(g.kp_Nm_per_rad, g.kd_Nms_per_rad, *cc.integral_orbits * T_orbit,
-                                                     cc.integral_limit_deg * M_PI / 180.0,
-                                                     control::MomentLaw::projection, c.laws.switching->sample_period_s),
-            sim::equilibrium(c.scenario).R_be);
-      }
-      spec.kind = control::LawKind::pd;
-      spec.law = control::MomentLaw::projection;
-      spec.Kp = g.kp_Nm_per_rad * Eigen::Matrix3d::Identity();
-      spec.Kd = g.kd_Nms_per_rad * Eigen::Matrix3d::Identity();
+    const Equilibrium eq = sim::equilibrium(c.scenario);
+    if (cc.kind == io::CaptureConfig::Kind::pd) {
+      control::DesignSpec spec = cc.pd;
+      spec.sample_period_s = period;
+      return control::make_controller(spec, control::Mat36::Zero(), eq);
     }
-    spec.sample_period_s = c.laws.switching->sample_period_s;
-    return control::make_controller(spec, control::Mat36::Zero(), sim::equilibrium(c.scenario));
+    // neither given: the defaults, or the Floquet search's pair where they do not hold
+    double bandwidth = cc.bandwidth_mean_motions.value_or(control::kCaptureBandwidth);
+    double damping = cc.damping.value_or(control::kCaptureDamping);
+    if (!cc.bandwidth_mean_motions && !cc.damping) {
+      const control::CaptureChoice ch = control::choose_scaled_pd(c.scenario, period);
+      bandwidth = ch.bandwidth, damping = ch.damping;
+    }
+    const control::CaptureGains g = control::scaled_pd_gains(c.scenario, bandwidth, damping);
+    if (!cc.integral_orbits)
+      return control::make_controller(control::scaled_pd_spec(g, period), control::Mat36::Zero(), eq);
+    const double T_i = *cc.integral_orbits * orbit::period_s(c.scenario.orbit0, c.scenario.mu);
+    return control::make_in_frame(
+        std::make_unique<control::PidController>(g.kp_Nm_per_rad, g.kd_Nms_per_rad, T_i,
+                                                 cc.integral_limit_deg * M_PI / 180.0, control::MomentLaw::projection,
+                                                 period),
+        eq.R_be);
   } catch (const Error& e) {
     throw Error(cc.at + ": " + e.what());
   }

@@ -8,14 +8,6 @@
 #include "magadcs/error.hpp"
 
 namespace magadcs::control {
-namespace {
-Eigen::Matrix3d cross_matrix(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
-  return m;
-}
-}  // namespace
-
 void validate(const DipoleEstimatorSpec& s) {
   if (!(std::isfinite(s.time_constant_s) && s.time_constant_s >= 0.0))
     throw Error("hardware.dipole_estimator.time_constant_s: must be >= 0 and finite (0: no forgetting)");
@@ -46,7 +38,7 @@ void DipoleEstimator::cycle(double t_s, const Quaternion& q_bo, const Eigen::Vec
       const Eigen::Vector3d known =
           -w.cross(J * w) + 0.5 * (now.g_gg + last_->g_gg) + (model_.on_fraction * m_applied_).cross(B);
       const Eigen::Vector3d y = J * (w_bi - last_->w) - dt * known;
-      const Eigen::Matrix3d H = -dt * cross_matrix(B);
+      const Eigen::Matrix3d H = -dt * skew(B);  // eq. 3.25: skew(B) m = B x m
       const double forget = spec_.time_constant_s > 0.0 ? std::exp(-dt / spec_.time_constant_s) : 1.0;
       A_ = forget * A_ + H.transpose() * H;
       b_ = forget * b_ + H.transpose() * y;

@@ -74,8 +74,7 @@ ModeManager::ModeManager(const ModeManager& o)
       mode_(o.mode_),
       below_(o.below_),
       below_since_s_(o.below_since_s_),
-      changes_(o.changes_),
-      frozen_(o.frozen_) {}
+      changes_(o.changes_) {}
 
 std::string ModeManager::name() const {
   return "modes(" + detumble_->name() + ", " + (capture_ ? capture_->name() + ", " : std::string()) +
@@ -89,7 +88,6 @@ void ModeManager::reset() {
   mode_ = initial_;
   below_ = false;
   changes_ = 0;
-  frozen_ = false;
 }
 
 bool ModeManager::held(bool met, double t_s, double hold_s) {
@@ -106,7 +104,6 @@ void ModeManager::change_to(Mode m) {
   mode_ = m;
   below_ = false;
   ++changes_;
-  if (sw_.max_changes > 0 && changes_ >= sw_.max_changes) frozen_ = true;
 }
 
 Eigen::Vector3d ModeManager::command(const Measurement& m) {
@@ -119,7 +116,7 @@ Eigen::Vector3d ModeManager::command(const Measurement& m) {
       below_ = false;
     }
   } else if (mode_ != detumble && rate > sw_.to_detumble_above_radps) {
-    if (!frozen_)
+    if (!frozen())
       change_to(detumble);
     else if (mode_ == pointing)
       change_to(capture);  // held to capture: its P-D damps the rate as well
@@ -129,7 +126,7 @@ Eigen::Vector3d ModeManager::command(const Measurement& m) {
     // the attitude error to the pointing law's equilibrium (q_eo = q_eb q_bo)
     const double error = (sw_.target_q_bo.conjugate() * m.q_bo).angle_rad();
     if (mode_ == capture) {
-      const bool met = !frozen_ && error < sw_.capture_to_pointing_below_rad &&
+      const bool met = !frozen() && error < sw_.capture_to_pointing_below_rad &&
                        (sw_.capture_below_radps == 0.0 || rate < sw_.capture_below_radps);
       if (held(met, m.t_s, sw_.capture_hold_s)) change_to(pointing);
     } else if (error > sw_.pointing_to_capture_above_rad) {

@@ -4,7 +4,6 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
-#include "magadcs/design/design.hpp"
 #include "magadcs/error.hpp"
 #include "magadcs/orbit/elements.hpp"
 
@@ -27,30 +26,36 @@ CaptureGains scaled_pd_gains(const Inertia& I, double mean_motion_radps, double 
   return g;
 }
 
-namespace {
-double radius(const sim::Scenario& sc, double n, double bandwidth, double damping, double period) {
-  const CaptureGains g = scaled_pd_gains(sc.spacecraft.inertia, n, bandwidth, damping);
+CaptureGains scaled_pd_gains(const sim::Scenario& sc, double bandwidth, double damping) {
+  return scaled_pd_gains(sc.spacecraft.inertia,
+                         orbit::mean_motion_radps(orbit::to_elements(sc.orbit0, sc.mu).a_m, sc.mu), bandwidth, damping);
+}
+
+DesignSpec scaled_pd_spec(const CaptureGains& g, double sample_period_s) {
   DesignSpec spec;
   spec.kind = LawKind::pd;
   spec.law = MomentLaw::projection;
   spec.Kp = g.kp_Nm_per_rad * Eigen::Matrix3d::Identity();
   spec.Kd = g.kd_Nms_per_rad * Eigen::Matrix3d::Identity();
-  spec.sample_period_s = period;
-  return design(sc, spec).floquet.spectral_radius;
+  spec.sample_period_s = sample_period_s;
+  return spec;
+}
+
+namespace {
+double radius(const sim::Scenario& sc, double bandwidth, double damping, double period) {
+  return design(sc, scaled_pd_spec(scaled_pd_gains(sc, bandwidth, damping), period)).floquet.spectral_radius;
 }
 }  // namespace
 
 CaptureChoice choose_scaled_pd(const sim::Scenario& sc, double sample_period_s) {
-  const double a = orbit::to_elements(sc.orbit0, sc.mu).a_m;
-  const double n = std::sqrt(sc.mu / (a * a * a));
   CaptureChoice best;
-  best.spectral_radius = radius(sc, n, best.bandwidth, best.damping, sample_period_s);
+  best.spectral_radius = radius(sc, best.bandwidth, best.damping, sample_period_s);
   best.evaluated = 1;
   if (best.spectral_radius <= kCaptureRadius) return best;
   for (const double b : kCaptureBandwidths)
     for (const double z : kCaptureDampings) {
       if (b == kCaptureBandwidth && z == kCaptureDamping) continue;
-      const double r = radius(sc, n, b, z, sample_period_s);
+      const double r = radius(sc, b, z, sample_period_s);
       ++best.evaluated;
       if (r < best.spectral_radius) best.bandwidth = b, best.damping = z, best.spectral_radius = r;
     }

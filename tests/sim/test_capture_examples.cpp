@@ -12,7 +12,6 @@
 #include "magadcs/assemble/assemble.hpp"
 #include "magadcs/design/capture.hpp"
 #include "magadcs/design/design.hpp"
-#include "magadcs/orbit/elements.hpp"
 #include "magadcs/sim/simulator.hpp"
 #include "support.hpp"
 
@@ -101,12 +100,8 @@ TEST(CaptureExamples, TheGainsChosenByFloquetPredictTheNonlinearLoop) {
   const control::CaptureChoice c1 = control::choose_scaled_pd(sc, 1.0);
   EXPECT_GT(c1.evaluated, 1);
   EXPECT_LT(c1.spectral_radius, 1.0);
-  const double a = orbit::to_elements(sc.orbit0, sc.mu).a_m, n = std::sqrt(sc.mu / (a * a * a));
   const auto fly = [&](double bandwidth, double damping) {
-    const control::CaptureGains g = control::scaled_pd_gains(sc.spacecraft.inertia, n, bandwidth, damping);
-    control::DesignSpec spec;
-    spec.kind = control::LawKind::pd, spec.law = control::MomentLaw::projection, spec.sample_period_s = 1.0;
-    spec.Kp = g.kp_Nm_per_rad * Eigen::Matrix3d::Identity(), spec.Kd = g.kd_Nms_per_rad * Eigen::Matrix3d::Identity();
+    const control::DesignSpec spec = control::scaled_pd_spec(control::scaled_pd_gains(sc, bandwidth, damping), 1.0);
     const auto law = control::make_controller(spec, control::Mat36::Zero(), equilibrium(sc));
     return simulate(sc, *law).summary.final_error_rad / kDeg;
   };

@@ -89,13 +89,14 @@ class ModeManager final : public Controller {
   void change_to(Mode m);
   // the condition of a transition held since `since` for `hold_s` (false: not met now)
   bool held(bool met, double t_s, double hold_s);
+  // max_changes reached: held to capture (once there, for good)
+  [[nodiscard]] bool frozen() const { return sw_.max_changes > 0 && changes_ >= sw_.max_changes; }
   std::unique_ptr<Controller> detumble_, capture_, pointing_;
   ModeSwitching sw_;
   Mode initial_, mode_;
   bool below_ = false;
   double below_since_s_ = 0.0;
   int changes_ = 0;
-  bool frozen_ = false;  // max_changes reached: capture, once there, for good
 };
 
 }  // namespace magadcs::control

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "magadcs/attitude/dynamics.hpp"
+#include "magadcs/design/design.hpp"
 #include "magadcs/sim/scenario.hpp"
 
 namespace magadcs::control {
@@ -36,6 +37,11 @@ inline constexpr double kCaptureDamping = 1.5;
 // Throws Error for a mean motion, bandwidth or damping not positive and finite.
 CaptureGains scaled_pd_gains(const Inertia& I, double mean_motion_radps, double bandwidth = kCaptureBandwidth,
                              double damping = kCaptureDamping);
+// The same for a scenario's spacecraft at its orbit's mean motion.
+CaptureGains scaled_pd_gains(const sim::Scenario& sc, double bandwidth = kCaptureBandwidth,
+                             double damping = kCaptureDamping);
+// The P-D law of the gains (kp I, kd I, the projection) at the period, for make_controller and design.
+DesignSpec scaled_pd_spec(const CaptureGains& g, double sample_period_s);
 
 // The scaled P-D's bandwidth and damping for a scenario: the defaults where the linearised loop
 // about the equilibrium (design.hpp, the projection's G(t)) is Floquet-stable with a spectral
