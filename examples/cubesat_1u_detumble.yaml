@@ -1,6 +1,7 @@
-# A 1U CubeSat released from the ISS with a tip-off tumble of 10 deg/s per axis, to nadir
-# pointing through its flight hardware (docs/hardware_loop.md): B-dot on the magnetometer with
-# the Avanzini-Giulietti gain, then LQR pointing, switched by the mode manager once the rate
+# A 1U CubeSat released from the ISS with a tip-off tumble of 10 deg/s per axis, detumbled
+# through its flight hardware (docs/hardware_loop.md); it does not reach nadir pointing yet
+# (below). B-dot on the magnetometer with the Avanzini-Giulietti gain, then the LQR pointing
+# law, switched by the mode manager once the rate
 # has stayed under 0.5 deg/s for 5 minutes. 0.05 A m^2 PWM-driven coils, a 1 Hz flight computer
 # with a 0.1 s blanking window and a duty of 0.8. Drag (Harris-Priester at F10.7 = 150 sfu),
 # solar radiation pressure and eclipses act at 420 km. A cube has no gravity-gradient stiffness,
@@ -10,8 +11,10 @@
 # settle to 5 deg within 12 orbits (README, "Detumbling to nadir pointing through the flight
 # hardware").
 # Today (magadcs simulate, seed as below): B-dot detumbles it in 0.86 h; the LQR does not yet capture it: it ends
-# 82.7 deg off after 12 orbits (a capture law is missing: docs/hardware_loop.md
-# section 8). The example shows the detumble and the hand-over; pointing is the open work.
+# 82.7 deg off after 12 orbits. modes.capture does not help here: at 420 km the drag torque of
+# the 5 mm centre-of-mass offset is seven times what the capture law's stiffness gives at a
+# radian (docs/control.md, section 7c). The example shows the detumble and the hand-over;
+# pointing is the open work.
 name: cubesat-1u-detumble
 epoch: 2026-03-01T00:00:00
 seed: 1
